@@ -1,0 +1,17 @@
+"""Python hosts for the uuv_plant / uuv_controller FMI 2.0 Co-Simulation FMUs.
+
+Modules:
+  names     variable-name resolution from each FMU's modelDescription.xml (one place for naming)
+  master    the Gauss-Seidel fmpy master of docs/ARCHITECTURE.md and the metrics
+  cosim     the same closed loop through OSP libcosim (libcosimpy), loaded from an SSP
+  ssp       writing the closed-loop SSP (SystemStructure.ssd + resources/*.fmu)
+  container writing the closed-loop FMU container with fmpy.container_fmu
+  results   CSV writing/reading, figures
+"""
+import os
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[2]
+FMU_DIR = REPO / "target" / "fmu"
+AXES = ("surge", "sway", "heave", "pitch", "yaw")
+N_AXES = 5

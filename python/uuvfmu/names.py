@@ -1,0 +1,99 @@
+"""Resolve variable names and value references from a modelDescription.xml.
+
+Every name the Python side uses is looked up here, so a renaming in the Rust adapters
+(e.g. `eta[1]` vs `eta_1`, `w` vs `omega_ref`) touches only this file.
+"""
+from __future__ import annotations
+
+from functools import lru_cache
+from pathlib import Path
+
+from fmpy import read_model_description
+
+from . import N_AXES
+
+# Alternative spellings of parameters whose final name was not fixed when this was written.
+ALIASES = {
+    "w": ("w", "omega_ref", "omega", "w_ref"),
+    "omega_ref": ("omega_ref", "w", "omega", "w_ref"),
+}
+
+
+@lru_cache(maxsize=None)
+def _md(fmu_path: str):
+    return read_model_description(fmu_path, validate=False)
+
+
+def model_description(fmu_path) -> object:
+    return _md(str(Path(fmu_path).resolve()))
+
+
+def variables(fmu_path) -> dict:
+    return {v.name: v for v in model_description(fmu_path).modelVariables}
+
+
+def vector_names(fmu_path, base: str, n: int = N_AXES) -> list[str]:
+    """Names of the n components of a vector variable, e.g. eta -> eta[1]..eta[5]."""
+    vs = variables(fmu_path)
+    for pattern in ("{b}[{i}]", "{b}_{i}", "{b}{i}", "{b}[{j}]", "{b}_{j}"):
+        names = [pattern.format(b=base, i=i + 1, j=i) for i in range(n)]
+        if all(nm in vs for nm in names):
+            return names
+    candidates = sorted(nm for nm in vs if nm.startswith(base))
+    raise KeyError(f"{Path(fmu_path).name}: no vector '{base}' with {n} elements; "
+                   f"names starting with '{base}': {candidates[:12]}")
+
+
+def vector_vrs(fmu_path, base: str, n: int = N_AXES) -> list[int]:
+    vs = variables(fmu_path)
+    return [vs[nm].valueReference for nm in vector_names(fmu_path, base, n)]
+
+
+def scalar_name(fmu_path, name: str) -> str:
+    vs = variables(fmu_path)
+    for cand in ALIASES.get(name, (name,)):
+        if cand in vs:
+            return cand
+    raise KeyError(f"{Path(fmu_path).name}: no variable '{name}' (tried {ALIASES.get(name, (name,))})")
+
+
+def variable(fmu_path, name: str):
+    return variables(fmu_path)[scalar_name(fmu_path, name)]
+
+
+def causality_names(fmu_path, causality: str) -> list[str]:
+    return [v.name for v in model_description(fmu_path).modelVariables if v.causality == causality]
+
+
+# The closed-loop wiring, by equal names (docs/ARCHITECTURE.md): plant -> controller, controller -> plant.
+PLANT_TO_CONTROLLER = ("eta", "eta_dot", "eta_ddot")
+CONTROLLER_TO_PLANT = ("tau",)
+
+
+def wiring(plant_fmu, controller_fmu) -> list[tuple[str, str, str, str]]:
+    """(start_element, start_name, end_element, end_name) for every scalar connection.
+
+    Order: plant->controller first, then controller->plant (the fmpy container propagates
+    connections in list order; this order makes its exchange Gauss-Seidel-equivalent).
+    """
+    conns = []
+    for base in PLANT_TO_CONTROLLER:
+        for a, b in zip(vector_names(plant_fmu, base), vector_names(controller_fmu, base)):
+            conns.append(("plant", a, "controller", b))
+    for base in CONTROLLER_TO_PLANT:
+        for a, b in zip(vector_names(controller_fmu, base), vector_names(plant_fmu, base)):
+            conns.append(("controller", a, "plant", b))
+    return conns
+
+
+def coerce(var, value):
+    """Python value of the FMI type of `var` (Real -> float, Integer/Enumeration -> int, Boolean -> bool)."""
+    if var.type == "Real":
+        return float(value)
+    if var.type in ("Integer", "Enumeration"):
+        return int(value)
+    if var.type == "Boolean":
+        if isinstance(value, str):
+            return value.strip().lower() in ("1", "true")
+        return bool(value)
+    return str(value)

@@ -1,0 +1,62 @@
+"""The paper scenario (MODEL-NOTES.md section 7) as explicit parameter values.
+
+Values are applied by name; a name the FMU does not have is skipped (with `strict=False`)
+so that the vehicle constants can stay at the FMUs' own defaults, which are the scenario's.
+"""
+from __future__ import annotations
+
+from . import names
+
+T_END = 100.0
+H = 1e-3
+
+# component -> {parameter: value}; vectors are expanded by `expand`.
+PAPER = {
+    "plant": {
+        "disturbance_enabled": True,
+        "disturbance_scale": 1.0,
+        "eta_0": [0.0] * 5,
+        "nu_0": [0.0] * 5,
+    },
+    "controller": {
+        "mode": 1,          # 1 = FTDSMC, 2 = PD
+        "reference": 1,     # 1 = paper trajectory
+        "w": 0.01,          # reference frequency [rad/s] (may be called omega_ref)
+    },
+}
+
+
+def expand(fmu_path, params: dict, strict: bool = False) -> dict[str, object]:
+    """{'eta_0': [..5..], 'w': .01} -> {'eta_0[1]': 0.0, ..., 'omega_ref': 0.01}, typed by the FMU."""
+    vs = names.variables(fmu_path)
+    out = {}
+    for key, value in params.items():
+        if isinstance(value, (list, tuple)):
+            try:
+                vec = names.vector_names(fmu_path, key, len(value))
+            except KeyError:
+                if strict:
+                    raise
+                continue
+            for nm, v in zip(vec, value):
+                out[nm] = names.coerce(vs[nm], v)
+        else:
+            try:
+                nm = key if key in vs else names.scalar_name(fmu_path, key)
+            except KeyError:
+                if strict:
+                    raise
+                continue
+            out[nm] = names.coerce(vs[nm], value)
+    return out
+
+
+def scenario_params(plant_fmu, controller_fmu, mode: int = 1, extra: dict | None = None) -> dict:
+    """{'plant': {name: value}, 'controller': {name: value}} for the paper scenario with `mode`."""
+    p = {"plant": dict(PAPER["plant"]), "controller": dict(PAPER["controller"], mode=mode)}
+    for comp, values in (extra or {}).items():
+        p.setdefault(comp, {}).update(values)
+    return {
+        "plant": expand(plant_fmu, p["plant"]),
+        "controller": expand(controller_fmu, p["controller"]),
+    }
