@@ -97,3 +97,7 @@ def coerce(var, value):
             return value.strip().lower() in ("1", "true")
         return bool(value)
     return str(value)
+
+
+# name patterns tried when a result (libcosim, fmpy SSP, container) is keyed by variable name
+PATTERNS_FOR_RESULT = ("{b}[{i}]", "{b}_{i}", "{b}{i}")
