@@ -1,1 +1,29 @@
-//! Placeholder (being written).
+//! # uuv: a 5-DOF underwater vehicle, the FTDSMC and PD trajectory-tracking controllers, and the paper's scenario
+//!
+//! Plain Rust, no FMI: this is the math the FMUs wrap. Equation numbers (eq. N) refer to the
+//! paper in `shared/paper/ftdsmc-uuv-paper.txt`; `docs/MODEL.md` is the specification
+//! (vehicle data, gains, the errata of the paper).
+//!
+//! Coordinates (5 DOF, roll passively stable, phi = p = 0):
+//! - `eta = [x, y, z, theta, psi]`: earth-frame (NED) position [m], pitch and yaw [rad];
+//! - `nu = [u, v, w, q, r]`: body-frame velocities [m/s], pitch and yaw rates [rad/s];
+//! - `tau = [X, Y, Z, M, N]`: body-frame generalized force [N, N, N, N.m, N.m].
+//!
+//! Everything is fixed-size ([`Vector5`], [`Matrix5`]): no heap allocation in a step.
+
+pub mod control;
+pub mod error;
+pub mod plant;
+pub mod scenario;
+pub mod sim;
+pub mod vehicle;
+
+pub use error::ModelError;
+
+/// A 5-vector over the DOFs surge/x, sway/y, heave/z, pitch/theta, yaw/psi.
+pub type Vector5 = nalgebra::SVector<f64, 5>;
+/// A 5x5 matrix over the same DOFs.
+pub type Matrix5 = nalgebra::SMatrix<f64, 5, 5>;
+
+/// Names of the five degrees of freedom, in vector order.
+pub const DOF_NAMES: [&str; 5] = ["x", "y", "z", "theta", "psi"];

@@ -1,0 +1,338 @@
+//! The finite-time dynamic-surface second-order sliding-mode controller (FTDSMC), eqs. 10-18,
+//! sampled at the communication step (MODEL-NOTES 5).
+
+use serde::{Deserialize, Serialize};
+
+use super::levant::{Levant, LevantState, sgn};
+use super::{ControlOutput, Measurement, saturate};
+use crate::Vector5;
+use crate::error::{ModelError, check_finite};
+use crate::scenario::ReferenceSample;
+use crate::vehicle::{Vehicle, VehicleParams, j_inverse};
+
+/// Where rho2 = e2_dot (eq. 15) comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum Rho2Source {
+    /// Backward difference of e2 between samples (rho2 = 0 at the first sample).
+    #[default]
+    BackwardDifference,
+    /// The plant's measured acceleration: rho2 = eta_ddot + eps / varsigma.
+    MeasuredAcceleration,
+    /// Levant's robust exact differentiator on e2.
+    Differentiator,
+}
+
+/// The FTDSMC gains (diagonal matrices stored as their diagonals), MODEL-NOTES 5 defaults.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FtdsmcGains {
+    /// K1 of the virtual control law (eq. 11).
+    pub k1: Vector5,
+    /// mu of tanh(e1 / mu) (eq. 11; the paper's mu_l, mu_1, mu are one scalar).
+    pub mu: f64,
+    /// Filter time constant varsigma [s] (eq. 12).
+    pub varsigma: f64,
+    /// lambda of the sliding surface (eq. 16).
+    pub lambda: Vector5,
+    /// gamma of the sliding surface integral (eq. 16).
+    pub gamma: Vector5,
+    /// K2 of the switching term (eq. 18); must exceed the disturbance rate and 1.
+    pub k2: Vector5,
+    /// Ks of the linear reaching term (eq. 18).
+    pub ks: Vector5,
+}
+
+impl Default for FtdsmcGains {
+    fn default() -> Self {
+        FtdsmcGains {
+            k1: Vector5::repeat(0.5),
+            mu: 0.1,
+            varsigma: 0.05,
+            lambda: Vector5::repeat(5.0),
+            gamma: Vector5::repeat(2.0),
+            k2: Vector5::repeat(3.0),
+            ks: Vector5::repeat(10.0),
+        }
+    }
+}
+
+/// The controller: gains, its *nominal* vehicle (kept apart from the plant's true one),
+/// the rho2 source and an optional per-axis saturation of tau.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Ftdsmc {
+    pub gains: FtdsmcGains,
+    pub nominal: Vehicle,
+    pub rho2_source: Rho2Source,
+    pub differentiator: Levant,
+    /// |tau_i| <= saturation_i when set.
+    pub saturation: Option<Vector5>,
+}
+
+/// Internal state, advanced once per communication step.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct FtdsmcState {
+    /// False until the first sample has been taken (sigma_b(0) = sigma(0), eq. 12).
+    pub started: bool,
+    /// Filter output sigma_b (eq. 12).
+    pub sigma_b: Vector5,
+    /// tau_s, the integral of eq. 18.
+    pub tau_s: Vector5,
+    /// integral_0^t (lambda rho1 + rho2) of eq. 16.
+    pub integral: Vector5,
+    /// e2 at the previous sample and the step since then (backward difference).
+    pub e2_prev: Vector5,
+    pub h_prev: f64,
+    /// Levant differentiator on e2.
+    pub levant: LevantState,
+}
+
+/// Every signal of the law at one sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Signals {
+    sigma: Vector5,
+    e1: Vector5,
+    e2: Vector5,
+    rho1: Vector5,
+    rho2: Vector5,
+    s: Vector5,
+    tau: Vector5,
+}
+
+impl Ftdsmc {
+    pub fn new(
+        gains: FtdsmcGains,
+        nominal: VehicleParams,
+        rho2_source: Rho2Source,
+        saturation: Option<Vector5>,
+    ) -> Result<Self, ModelError> {
+        let g = &gains;
+        for (name, value) in [("mu", g.mu), ("varsigma", g.varsigma)] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(ModelError::InvalidParameter { name, value });
+            }
+        }
+        for (name, v) in [
+            ("k1", g.k1),
+            ("lambda", g.lambda),
+            ("gamma", g.gamma),
+            ("k2", g.k2),
+            ("ks", g.ks),
+        ] {
+            if let Some(&value) = v.iter().find(|x| !(x.is_finite() && **x >= 0.0)) {
+                return Err(ModelError::InvalidParameter { name, value });
+            }
+        }
+        if let Some(limit) = saturation
+            && let Some(&value) = limit.iter().find(|x| x.is_nan() || **x <= 0.0)
+        {
+            return Err(ModelError::InvalidParameter {
+                name: "saturation",
+                value,
+            });
+        }
+        Ok(Ftdsmc {
+            gains,
+            nominal: Vehicle::new(nominal)?,
+            rho2_source,
+            differentiator: Levant::default(),
+            saturation,
+        })
+    }
+
+    /// The paper's controller: default gains, nominal = the default vehicle, backward difference.
+    pub fn paper_default() -> Self {
+        Self::new(
+            FtdsmcGains::default(),
+            VehicleParams::default(),
+            Rho2Source::default(),
+            None,
+        )
+        .expect("the default parameters are valid")
+    }
+
+    pub fn initial_state(&self) -> FtdsmcState {
+        FtdsmcState::default()
+    }
+
+    fn signals(
+        &self,
+        st: &FtdsmcState,
+        meas: &Measurement,
+        reference: &ReferenceSample,
+    ) -> Result<Signals, ModelError> {
+        let g = &self.gains;
+        // Eq. 10-11: tracking error and virtual control law.
+        let e1 = meas.eta - reference.eta_d;
+        let sigma = -g.k1.component_mul(&e1.map(|x| (x / g.mu).tanh())) + reference.eta_d_dot;
+        // Eq. 12: sigma_b(0) = sigma(0).
+        let sigma_b = if st.started { st.sigma_b } else { sigma };
+        let e2 = meas.eta_dot - sigma_b;
+        let eps = sigma_b - sigma;
+        let eps_over_varsigma = eps / g.varsigma;
+        // Eq. 15.
+        let rho1 = e2;
+        let rho2 = match self.rho2_source {
+            Rho2Source::BackwardDifference if st.started && st.h_prev > 0.0 => {
+                (e2 - st.e2_prev) / st.h_prev
+            }
+            Rho2Source::BackwardDifference => Vector5::zeros(),
+            // e2_dot = eta_ddot - sigma_b_dot = eta_ddot + eps / varsigma (eq. 12).
+            Rho2Source::MeasuredAcceleration => meas.eta_ddot + eps_over_varsigma,
+            Rho2Source::Differentiator if st.started => st.levant.z1,
+            Rho2Source::Differentiator => Vector5::zeros(),
+        };
+        // Eq. 16.
+        let s = g.lambda.component_mul(&rho1) + rho2 + g.gamma.component_mul(&st.integral);
+        // Eq. 17: tau_c = G^-1 (-F - eps / varsigma + tau_s), G^-1 = M' J^-1, with the
+        // nominal vehicle and nu = J^-1 eta_dot.
+        let j_inv = j_inverse(&meas.eta)?;
+        let nu = j_inv * meas.eta_dot;
+        let ef = self.nominal.earth_frame(&meas.eta, &nu)?;
+        let accel = -ef.f - eps_over_varsigma + st.tau_s;
+        let tau = (j_inv * accel).component_mul(self.nominal.m_diag());
+        let tau = saturate(&tau, &self.saturation);
+        check_finite(&tau, "tau")?;
+        check_finite(&s, "s")?;
+        Ok(Signals {
+            sigma,
+            e1,
+            e2,
+            rho1,
+            rho2,
+            s,
+            tau,
+        })
+    }
+
+    /// tau, e, s, eta_d at a sample.
+    pub fn output(
+        &self,
+        st: &FtdsmcState,
+        meas: &Measurement,
+        reference: &ReferenceSample,
+    ) -> Result<ControlOutput, ModelError> {
+        let sig = self.signals(st, meas, reference)?;
+        Ok(ControlOutput {
+            tau: sig.tau,
+            e: sig.e1,
+            s: sig.s,
+            eta_d: reference.eta_d,
+        })
+    }
+
+    /// Advances the internal state from this sample over h (forward Euler for eqs. 16 and 18,
+    /// the exact zero-order-hold update for the filter of eq. 12).
+    pub fn advance(
+        &self,
+        st: &mut FtdsmcState,
+        meas: &Measurement,
+        reference: &ReferenceSample,
+        h: f64,
+    ) -> Result<(), ModelError> {
+        let g = &self.gains;
+        let sig = self.signals(st, meas, reference)?;
+        let mut next = *st;
+        if !next.started {
+            next.started = true;
+            next.sigma_b = sig.sigma;
+            next.levant = self.differentiator.start(&sig.e2);
+        }
+        let surface = g.lambda.component_mul(&sig.rho1) + sig.rho2;
+        // Eq. 18.
+        let tau_s_dot = -g.lambda.component_mul(&sig.rho2)
+            - g.k2.component_mul(&sig.s.map(sgn))
+            - g.gamma.component_mul(&surface)
+            - g.ks.component_mul(&sig.s);
+        next.tau_s += tau_s_dot * h;
+        next.integral += surface * h;
+        // Eq. 12 over the step with sigma held: exact exponential decay towards sigma.
+        next.sigma_b = sig.sigma + (next.sigma_b - sig.sigma) * (-h / g.varsigma).exp();
+        next.e2_prev = sig.e2;
+        next.h_prev = h;
+        if self.rho2_source == Rho2Source::Differentiator {
+            self.differentiator.advance(&mut next.levant, &sig.e2, h);
+        }
+        check_finite(&next.tau_s, "tau_s")?;
+        check_finite(&next.sigma_b, "sigma_b")?;
+        check_finite(&next.levant.z1, "differentiator")?;
+        *st = next;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::PaperReference;
+
+    #[test]
+    fn first_sample_has_no_filter_error() {
+        // sigma_b(0) = sigma(0): eps = 0, so with eta_dot = sigma the e2 part vanishes too.
+        let c = Ftdsmc::paper_default();
+        let r = PaperReference::default().sample(0.0);
+        let meas = Measurement::default();
+        let st = c.initial_state();
+        let sig = c.signals(&st, &meas, &r).unwrap();
+        assert_eq!(sig.rho2, Vector5::zeros());
+        assert_eq!(sig.e1, -r.eta_d);
+        assert_eq!(sig.e2, -sig.sigma);
+    }
+
+    #[test]
+    fn output_does_not_change_state_and_is_repeatable() {
+        let c = Ftdsmc::paper_default();
+        let r = PaperReference::default().sample(0.3);
+        let meas = Measurement {
+            eta: Vector5::repeat(0.1),
+            ..Default::default()
+        };
+        let mut st = c.initial_state();
+        c.advance(&mut st, &meas, &r, 1e-3).unwrap();
+        let before = st;
+        let a = c.output(&st, &meas, &r).unwrap();
+        let b = c.output(&st, &meas, &r).unwrap();
+        assert_eq!(a, b);
+        assert_eq!(st, before);
+    }
+
+    #[test]
+    fn saturation_bounds_tau() {
+        let limit = Vector5::repeat(1.0);
+        let c = Ftdsmc::new(
+            FtdsmcGains::default(),
+            VehicleParams::default(),
+            Rho2Source::default(),
+            Some(limit),
+        )
+        .unwrap();
+        let r = PaperReference::default().sample(0.0);
+        let meas = Measurement {
+            eta_dot: Vector5::repeat(5.0),
+            ..Default::default()
+        };
+        let out = c.output(&c.initial_state(), &meas, &r).unwrap();
+        assert!(out.tau.iter().all(|t| t.abs() <= 1.0));
+    }
+
+    #[test]
+    fn invalid_gains_are_rejected() {
+        let gains = FtdsmcGains {
+            varsigma: 0.0,
+            ..Default::default()
+        };
+        assert!(Ftdsmc::new(gains, VehicleParams::default(), Rho2Source::default(), None).is_err());
+        let gains = FtdsmcGains {
+            k2: Vector5::repeat(-1.0),
+            ..Default::default()
+        };
+        assert!(Ftdsmc::new(gains, VehicleParams::default(), Rho2Source::default(), None).is_err());
+    }
+
+    #[test]
+    fn singular_pitch_is_an_error() {
+        let c = Ftdsmc::paper_default();
+        let mut meas = Measurement::default();
+        meas.eta[3] = std::f64::consts::FRAC_PI_2;
+        let r = PaperReference::default().sample(0.0);
+        assert!(c.output(&c.initial_state(), &meas, &r).is_err());
+    }
+}

@@ -1,0 +1,45 @@
+//! The ways the model can refuse to produce a number.
+
+use std::fmt;
+
+/// A state or input the model cannot represent. Returned instead of ever producing a NaN.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ModelError {
+    /// Pitch at (or numerically at) +-90 degrees: J(eta) of eq. 1 is singular there.
+    PitchSingular { theta: f64 },
+    /// A non-finite value appeared in the named quantity.
+    NonFinite { quantity: &'static str },
+    /// A parameter outside its physical range.
+    InvalidParameter { name: &'static str, value: f64 },
+}
+
+impl fmt::Display for ModelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ModelError::PitchSingular { theta } => write!(
+                f,
+                "pitch theta = {theta} rad is at the +-pi/2 singularity of J(eta) (eq. 1)"
+            ),
+            ModelError::NonFinite { quantity } => {
+                write!(f, "a non-finite value appeared in {quantity}")
+            }
+            ModelError::InvalidParameter { name, value } => {
+                write!(
+                    f,
+                    "parameter {name} = {value} is outside its physical range"
+                )
+            }
+        }
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+/// Returns `Err(NonFinite)` when any component of `v` is NaN or infinite.
+pub(crate) fn check_finite(v: &crate::Vector5, quantity: &'static str) -> Result<(), ModelError> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(ModelError::NonFinite { quantity })
+    }
+}

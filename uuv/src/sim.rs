@@ -1,0 +1,271 @@
+//! The closed loop of the paper scenario in plain Rust (plant + either controller), with the
+//! exact communication protocol of `docs/ARCHITECTURE.md`, so that the FMU masters reproduce
+//! it to round-off.
+
+use serde::{Deserialize, Serialize};
+
+use crate::Vector5;
+use crate::control::{ControlOutput, Controller, ControllerState, Ftdsmc, Measurement, Pd};
+use crate::error::ModelError;
+use crate::plant::{Plant, PlantConfig, PlantOutputs, PlantState};
+use crate::scenario::PaperReference;
+
+/// Settling threshold of the metrics [m or rad].
+pub const SETTLING_BAND: f64 = 0.02;
+
+/// Everything one run needs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SimConfig {
+    pub plant: PlantConfig,
+    pub initial: PlantState,
+    pub controller: Controller,
+    pub reference: PaperReference,
+    /// Communication step [s].
+    pub h: f64,
+    /// Horizon [s].
+    pub t_end: f64,
+}
+
+impl SimConfig {
+    /// The paper scenario (MODEL-NOTES 7): 100 s at 1 ms from rest with the given controller.
+    pub fn paper(controller: Controller) -> Self {
+        SimConfig {
+            plant: PlantConfig::default(),
+            initial: PlantState::default(),
+            controller,
+            reference: PaperReference::default(),
+            h: 1e-3,
+            t_end: 100.0,
+        }
+    }
+
+    pub fn paper_ftdsmc() -> Self {
+        Self::paper(Controller::Ftdsmc(Ftdsmc::paper_default()))
+    }
+
+    pub fn paper_pd() -> Self {
+        Self::paper(Controller::Pd(Pd::default()))
+    }
+
+    /// Number of communication steps.
+    pub fn steps(&self) -> usize {
+        (self.t_end / self.h).round() as usize
+    }
+}
+
+/// What is recorded at each communication point t_k.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Sample {
+    pub t: f64,
+    pub plant: PlantOutputs,
+    pub control: ControlOutput,
+}
+
+/// The closed loop as a resumable machine: cloning it mid-run and continuing the clone gives
+/// exactly the same samples as continuing the original.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ClosedLoop {
+    pub config: SimConfig,
+    plant: Plant,
+    pub plant_state: PlantState,
+    pub controller_state: ControllerState,
+    /// The tau the plant currently holds (tau_{k-1}); zero before the first step.
+    pub tau_applied: Vector5,
+    /// Index k of the next communication point.
+    pub k: usize,
+}
+
+impl ClosedLoop {
+    pub fn new(config: SimConfig) -> Result<Self, ModelError> {
+        Ok(ClosedLoop {
+            plant: Plant::new(&config.plant)?,
+            plant_state: config.initial,
+            controller_state: config.controller.initial_state(),
+            tau_applied: Vector5::zeros(),
+            k: 0,
+            config,
+        })
+    }
+
+    /// t_k = k h (computed, not accumulated).
+    pub fn time(&self) -> f64 {
+        self.k as f64 * self.config.h
+    }
+
+    /// Protocol steps 1-2 at t_k: plant outputs (with the held tau) and the controller's output.
+    pub fn sample(&self) -> Result<Sample, ModelError> {
+        let t = self.time();
+        let plant = self
+            .plant
+            .outputs(t, &self.plant_state, &self.tau_applied)?;
+        let meas = Measurement {
+            eta: plant.eta,
+            eta_dot: plant.eta_dot,
+            eta_ddot: plant.eta_ddot,
+        };
+        let reference = self.config.reference.sample(t);
+        let control = self
+            .config
+            .controller
+            .output(&self.controller_state, &meas, &reference)?;
+        Ok(Sample { t, plant, control })
+    }
+
+    /// One communication step: sample at t_k, then step the plant and the controller to t_k + h.
+    /// Returns the sample of t_k.
+    pub fn step(&mut self) -> Result<Sample, ModelError> {
+        let sample = self.sample()?;
+        let (t, h) = (sample.t, self.config.h);
+        self.tau_applied = sample.control.tau;
+        self.plant
+            .step(&mut self.plant_state, t, h, &self.tau_applied)?;
+        let p = &sample.plant;
+        let meas = Measurement {
+            eta: p.eta,
+            eta_dot: p.eta_dot,
+            eta_ddot: p.eta_ddot,
+        };
+        let reference = self.config.reference.sample(t);
+        self.config
+            .controller
+            .advance(&mut self.controller_state, &meas, &reference, h)?;
+        self.k += 1;
+        Ok(sample)
+    }
+}
+
+/// Time series of one run: samples at t_0 ... t_N (the last one is read, not stepped from).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimResult {
+    pub samples: Vec<Sample>,
+}
+
+/// Runs the closed loop to the horizon.
+pub fn simulate(config: &SimConfig) -> Result<SimResult, ModelError> {
+    let mut lp = ClosedLoop::new(*config)?;
+    let n = config.steps();
+    let mut samples = Vec::with_capacity(n + 1);
+    for _ in 0..n {
+        samples.push(lp.step()?);
+    }
+    samples.push(lp.sample()?);
+    Ok(SimResult { samples })
+}
+
+/// The run's figures of merit, per axis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Metrics {
+    /// RMS of e over the second half of the run, t in [t_end / 2, t_end].
+    pub late_rms: [f64; 5],
+    /// The time after which |e| stays below [`SETTLING_BAND`] (None: never settles).
+    pub settling_time: [Option<f64>; 5],
+    /// max |tau|.
+    pub max_abs_tau: [f64; 5],
+    /// Total variation sum_k |tau_k - tau_(k-1)|: a chattering measure.
+    pub total_variation: [f64; 5],
+}
+
+impl SimResult {
+    pub fn metrics(&self) -> Metrics {
+        let t_end = self.samples.last().map_or(0.0, |s| s.t);
+        let mut m = Metrics {
+            late_rms: [0.0; 5],
+            settling_time: [None; 5],
+            max_abs_tau: [0.0; 5],
+            total_variation: [0.0; 5],
+        };
+        for i in 0..5 {
+            let late: Vec<f64> = self
+                .samples
+                .iter()
+                .filter(|s| s.t >= 0.5 * t_end)
+                .map(|s| s.control.e[i])
+                .collect();
+            m.late_rms[i] =
+                (late.iter().map(|e| e * e).sum::<f64>() / late.len().max(1) as f64).sqrt();
+            // Scan back from the end for the last sample outside the band.
+            let last_out = self
+                .samples
+                .iter()
+                .rposition(|s| s.control.e[i].abs() >= SETTLING_BAND);
+            m.settling_time[i] = match last_out {
+                None => Some(0.0),
+                Some(k) if k + 1 < self.samples.len() => Some(self.samples[k + 1].t),
+                Some(_) => None,
+            };
+            m.max_abs_tau[i] = self
+                .samples
+                .iter()
+                .map(|s| s.control.tau[i].abs())
+                .fold(0.0, f64::max);
+            m.total_variation[i] = self
+                .samples
+                .windows(2)
+                .map(|w| (w[1].control.tau[i] - w[0].control.tau[i]).abs())
+                .sum();
+        }
+        m
+    }
+
+    /// CSV with columns t, eta_d_1..5, eta_1..5, e_1..5, tau_1..5, s_1..5, nu_1..5
+    /// (`{:e}` formatting: shortest exact round-trip representation).
+    pub fn to_csv(&self) -> String {
+        let mut out = String::from("t");
+        for name in ["eta_d", "eta", "e", "tau", "s", "nu"] {
+            for i in 1..=5 {
+                out.push_str(&format!(",{name}_{i}"));
+            }
+        }
+        out.push('\n');
+        for s in &self.samples {
+            out.push_str(&format!("{:e}", s.t));
+            for v in [
+                &s.control.eta_d,
+                &s.plant.eta,
+                &s.control.e,
+                &s.control.tau,
+                &s.control.s,
+                &s.plant.nu,
+            ] {
+                for x in v.iter() {
+                    out.push_str(&format!(",{x:e}"));
+                }
+            }
+            out.push('\n');
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn metrics_on_a_known_series() {
+        let mk = |t: f64, e: f64, tau: f64| Sample {
+            t,
+            plant: PlantOutputs::default(),
+            control: ControlOutput {
+                e: Vector5::repeat(e),
+                tau: Vector5::repeat(tau),
+                ..Default::default()
+            },
+        };
+        let r = SimResult {
+            samples: vec![
+                mk(0.0, 1.0, 0.0),
+                mk(1.0, 0.01, 2.0),
+                mk(2.0, 0.03, -1.0),
+                mk(3.0, 0.0, 0.0),
+                mk(4.0, 0.0, 0.0),
+            ],
+        };
+        let m = r.metrics();
+        assert_eq!(m.settling_time[0], Some(3.0));
+        assert_eq!(m.max_abs_tau[0], 2.0);
+        assert_eq!(m.total_variation[0], 2.0 + 3.0 + 1.0);
+        // late: t >= 2: e = 0.03, 0, 0
+        assert!((m.late_rms[0] - (0.03f64 * 0.03 / 3.0).sqrt()).abs() < 1e-15);
+    }
+}

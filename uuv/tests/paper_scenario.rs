@@ -1,0 +1,115 @@
+//! The paper scenario (MODEL-NOTES 7): what a faithful implementation must show.
+
+use uuv::control::{Controller, Ftdsmc, FtdsmcGains, Rho2Source};
+use uuv::sim::{ClosedLoop, SimConfig, SimResult, simulate};
+use uuv::vehicle::VehicleParams;
+
+fn ftdsmc_with(nominal: VehicleParams, rho2: Rho2Source) -> SimConfig {
+    let c = Ftdsmc::new(FtdsmcGains::default(), nominal, rho2, None).unwrap();
+    SimConfig::paper(Controller::Ftdsmc(c))
+}
+
+fn late_rms(r: &SimResult) -> [f64; 5] {
+    r.metrics().late_rms
+}
+
+fn assert_tracks(r: &SimResult, rms_bound: f64, label: &str) {
+    let m = r.metrics();
+    for (i, rms) in m.late_rms.iter().enumerate() {
+        assert!(
+            *rms < rms_bound,
+            "{label}: axis {i} late RMS {rms:e} >= {rms_bound:e}"
+        );
+    }
+    println!("{label}: late RMS {:?}", m.late_rms);
+}
+
+#[test]
+fn ftdsmc_converges_fast_and_tracks_tightly() {
+    let r = simulate(&SimConfig::paper_ftdsmc()).unwrap();
+    for s in r.samples.iter().filter(|s| s.t >= 3.0) {
+        for i in 0..5 {
+            assert!(
+                s.control.e[i].abs() < 0.02,
+                "axis {i}: |e| = {} at t = {}",
+                s.control.e[i],
+                s.t
+            );
+        }
+    }
+    assert_tracks(&r, 1e-4, "FTDSMC, backward difference");
+    for tau in r.samples.iter().map(|s| s.control.tau) {
+        assert!(tau.iter().all(|x| x.is_finite()));
+    }
+}
+
+#[test]
+fn pd_is_at_least_fifty_times_worse() {
+    let f = late_rms(&simulate(&SimConfig::paper_ftdsmc()).unwrap());
+    let p = late_rms(&simulate(&SimConfig::paper_pd()).unwrap());
+    for i in 0..5 {
+        assert!(
+            p[i] >= 50.0 * f[i],
+            "axis {i}: PD {:e} vs FTDSMC {:e}",
+            p[i],
+            f[i]
+        );
+    }
+    println!(
+        "PD/FTDSMC late RMS ratios: {:?}",
+        (0..5).map(|i| p[i] / f[i]).collect::<Vec<_>>()
+    );
+}
+
+#[test]
+fn ftdsmc_is_robust_to_twenty_percent_model_error() {
+    for factor in [1.2, 0.8] {
+        let nominal = VehicleParams::default().scaled(factor);
+        let r = simulate(&ftdsmc_with(nominal, Rho2Source::BackwardDifference)).unwrap();
+        assert_tracks(&r, 1e-3, &format!("FTDSMC, nominal x{factor}"));
+    }
+}
+
+#[test]
+fn rho2_sources_meet_their_bounds() {
+    let nominal = VehicleParams::default();
+    let measured = simulate(&ftdsmc_with(nominal, Rho2Source::MeasuredAcceleration)).unwrap();
+    assert_tracks(&measured, 1e-4, "FTDSMC, measured acceleration");
+    let levant = simulate(&ftdsmc_with(nominal, Rho2Source::Differentiator)).unwrap();
+    assert_tracks(&levant, 1e-3, "FTDSMC, Levant differentiator");
+}
+
+#[test]
+fn runs_are_bit_identical_and_resumable() {
+    for config in [SimConfig::paper_ftdsmc(), SimConfig::paper_pd()] {
+        let mut config = config;
+        config.t_end = 20.0;
+        let a = simulate(&config).unwrap();
+        let b = simulate(&config).unwrap();
+        assert_eq!(a, b, "two runs differ");
+
+        // Split at t = 10 s: a fresh loop receives the plant and controller states, passed
+        // through serde (JSON) as an FMU state save/restore would carry them, and continues.
+        let mut first = ClosedLoop::new(config).unwrap();
+        let mut samples = Vec::new();
+        for _ in 0..config.steps() / 2 {
+            samples.push(first.step().unwrap());
+        }
+        let mut second = ClosedLoop::new(config).unwrap();
+        let saved = serde_json::to_string(&first).unwrap();
+        let restored: ClosedLoop = serde_json::from_str(&saved).unwrap();
+        second.plant_state = restored.plant_state;
+        second.controller_state = restored.controller_state;
+        second.tau_applied = restored.tau_applied;
+        second.k = restored.k;
+        assert_eq!(restored, first);
+        while second.k < config.steps() {
+            samples.push(second.step().unwrap());
+        }
+        samples.push(second.sample().unwrap());
+        assert_eq!(
+            samples, a.samples,
+            "split run differs from the unbroken run"
+        );
+    }
+}
