@@ -1,0 +1,145 @@
+"""CSV files, comparisons and the figures of the demo (matplotlib, Agg backend)."""
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+
+from . import AXES, N_AXES
+
+CSV_BLOCKS = ("eta_d", "eta", "e", "tau", "s")
+UNITS = ("m", "m", "m", "rad", "rad")
+TAU_UNITS = ("N", "N", "N", "N m", "N m")
+
+
+def csv_header() -> list[str]:
+    return ["t"] + [f"{b}_{i + 1}" for b in CSV_BLOCKS for i in range(N_AXES)]
+
+
+def write_csv(path, r) -> Path:
+    """Columns t, eta_d_i, eta_i, e_i, tau_i, s_i (i = 1..5); full double precision."""
+    path = Path(path)
+    data = np.column_stack([r.t] + [getattr(r, b) for b in CSV_BLOCKS])
+    np.savetxt(path, data, delimiter=",", header=",".join(csv_header()), comments="", fmt="%.17g")
+    return path
+
+
+def read_csv(path) -> dict[str, np.ndarray]:
+    """{'t': (N,), 'eta': (N, 5), ...} from a CSV with the columns of write_csv, in any order."""
+    with open(path, newline="") as f:
+        header = [h.strip() for h in next(csv.reader(f))]
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    col = {h: data[:, j] for j, h in enumerate(header)}
+    out = {"t": col["t"]}
+    for b in CSV_BLOCKS:
+        keys = [f"{b}_{i + 1}" for i in range(N_AXES)]
+        if all(k in col for k in keys):
+            out[b] = np.column_stack([col[k] for k in keys])
+    return out
+
+
+def align(t_ref, h, t_other, x_other):
+    """Pairs (index into the reference run, rows of x_other) for samples at equal t_k = k h."""
+    k = np.rint(np.asarray(t_other) / h).astype(int)
+    ok = (k >= 0) & (k < len(t_ref)) & (np.abs(np.asarray(t_other) - k * h) < 0.25 * h)
+    return k[ok], np.asarray(x_other)[ok]
+
+
+def max_abs_diff(ref, h, t_other, eta_other):
+    """Per-axis max |eta_other - eta_ref| over the common samples, and how many there were."""
+    k, x = align(ref.t, h, t_other, eta_other)
+    if len(k) == 0:
+        return np.full(N_AXES, np.nan), 0
+    return np.max(np.abs(x - ref.eta[k]), axis=0), len(k)
+
+
+def write_metrics(path, rows) -> Path:
+    """rows: [(controller, Result)] -> metrics.csv (controller, axis, late_rms, settling_time,
+    max_abs_tau, total_variation)."""
+    path = Path(path)
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["controller", "axis", "late_rms", "settling_time", "max_abs_tau", "total_variation"])
+        for name, r in rows:
+            m = r.metrics
+            for i in range(N_AXES):
+                w.writerow([name, AXES[i], f"{m['late_rms'][i]:.6e}", f"{m['settling_time'][i]:.4f}",
+                            f"{m['max_abs_tau'][i]:.6g}", f"{m['total_variation'][i]:.6g}"])
+    return path
+
+
+def metrics_table(rows) -> str:
+    lines = [f"{'controller':<10} {'axis':<6} {'late RMS':>12} {'settling [s]':>12} {'max|tau|':>10} {'total var.':>11}"]
+    for name, r in rows:
+        m = r.metrics
+        for i in range(N_AXES):
+            lines.append(f"{name:<10} {AXES[i]:<6} {m['late_rms'][i]:12.3e} {m['settling_time'][i]:12.3f} "
+                         f"{m['max_abs_tau'][i]:10.3f} {m['total_variation'][i]:11.2f}")
+    return "\n".join(lines)
+
+
+# ------------------------------------------------------------------------------------------ figures
+
+def _plt():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def fig_trajectory(path, r, title):
+    plt = _plt()
+    fig, axs = plt.subplots(N_AXES, 1, figsize=(8, 11), sharex=True)
+    labels = ("x", "y", "z", r"$\theta$", r"$\psi$")
+    for i, ax in enumerate(axs):
+        ax.plot(r.t, r.eta_d[:, i], "b-", lw=1.4, label="desired")
+        ax.plot(r.t, r.eta[:, i], "r--", lw=1.2, label="actual")
+        ax.set_ylabel(f"{labels[i]} [{UNITS[i]}]")
+        ax.grid(alpha=0.3)
+    axs[0].legend(loc="best")
+    axs[-1].set_xlabel("t [s]")
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def fig_error(path, r, title):
+    """Left: e_i(t) (linear); right: |e_i(t)| on a log axis, so that the convergence to a tiny
+    neighbourhood (FTDSMC ~1e-5) is visible next to the PD's ~1e-2."""
+    plt = _plt()
+    fig, axs = plt.subplots(N_AXES, 2, figsize=(12, 11), sharex=True)
+    labels = ("$e_x$", "$e_y$", "$e_z$", r"$e_\theta$", r"$e_\psi$")
+    for i in range(N_AXES):
+        axs[i, 0].plot(r.t, r.e[:, i], "k-", lw=1.0)
+        axs[i, 0].set_ylabel(f"{labels[i]} [{UNITS[i]}]")
+        axs[i, 0].grid(alpha=0.3)
+        axs[i, 1].semilogy(r.t, np.maximum(np.abs(r.e[:, i]), 1e-12), "k-", lw=0.8)
+        axs[i, 1].axhline(0.02, color="g", ls=":", lw=1.0, label="0.02")
+        axs[i, 1].set_ylabel(f"|{labels[i]}|")
+        axs[i, 1].grid(alpha=0.3, which="both")
+    axs[0, 1].legend(loc="upper right")
+    axs[-1, 0].set_xlabel("t [s]")
+    axs[-1, 1].set_xlabel("t [s]")
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def fig_effort(path, runs):
+    """runs: [(name, Result, style)]; tau per DOF for every controller."""
+    plt = _plt()
+    fig, axs = plt.subplots(N_AXES, 1, figsize=(8, 11), sharex=True)
+    for i, ax in enumerate(axs):
+        for name, r, style in runs:
+            ax.plot(r.t, r.tau[:, i], style, lw=0.9, label=name)
+        ax.set_ylabel(fr"$\tau_{i + 1}$ [{TAU_UNITS[i]}]")
+        ax.grid(alpha=0.3)
+    axs[0].legend(loc="best")
+    axs[-1].set_xlabel("t [s]")
+    fig.suptitle("Control effort (body-frame generalized force)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

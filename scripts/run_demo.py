@@ -1,0 +1,93 @@
+#!/usr/bin/env python3
+"""The paper scenario (100 s, 1 ms) through the FMUs: FTDSMC (mode 1) and PD (mode 2) with the
+fmpy master, then the same FTDSMC loop through libcosim (SSP), fmpy.ssp (SSP) and fmpy's
+container FMU, compared with the fmpy run. Writes under --out (default results/):
+ftdsmc.csv, pd.csv, fig3_ftdsmc_trajectory.png, fig4_ftdsmc_error.png, fig5_pd_trajectory.png,
+fig6_pd_error.png, control_effort.png, metrics.csv, comparison.csv."""
+import argparse
+import csv
+import sys
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO / "python"))
+
+from uuvfmu import AXES, compare, container, fmus, results, ssp  # noqa: E402
+from uuvfmu.master import run_closed_loop  # noqa: E402
+
+
+def progress(label):
+    def cb(t, wall):
+        print(f"  [{label}] t = {t:7.2f} s simulated, {wall:6.2f} s wall", flush=True)
+    return cb
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--t-end", type=float, default=100.0)
+    ap.add_argument("--step", type=float, default=1e-3)
+    ap.add_argument("--out", type=Path, default=REPO / "results")
+    ap.add_argument("--skip-hosts", action="store_true", help="only the fmpy master runs")
+    a = ap.parse_args(argv)
+    out, h, t_end = a.out, a.step, a.t_end
+    out.mkdir(parents=True, exist_ok=True)
+    plant, ctrl = fmus.plant(), fmus.controller()
+    every = min(10.0, t_end / 2) if t_end < 20 else 10.0
+
+    runs = {}
+    for name, mode in (("ftdsmc", 1), ("pd", 2)):
+        print(f"{name.upper()} (mode {mode}) through fmpy, {t_end:g} s at h = {h:g} s", flush=True)
+        r = run_closed_loop(plant, ctrl, mode, t_end=t_end, h=h, progress=progress(name), progress_every=every)
+        print(f"  {name}: {len(r.t)} steps in {r.wall_time:.2f} s wall", flush=True)
+        results.write_csv(out / f"{name}.csv", r)
+        runs[name] = r
+
+    f, p = runs["ftdsmc"], runs["pd"]
+    results.fig_trajectory(out / "fig3_ftdsmc_trajectory.png", f, "FTDSMC: desired (blue) vs actual (red dashed)")
+    results.fig_error(out / "fig4_ftdsmc_error.png", f, "FTDSMC tracking error e = eta - eta_d")
+    results.fig_trajectory(out / "fig5_pd_trajectory.png", p, "PD: desired (blue) vs actual (red dashed)")
+    results.fig_error(out / "fig6_pd_error.png", p, "PD tracking error e = eta - eta_d")
+    results.fig_effort(out / "control_effort.png", [("FTDSMC", f, "b-"), ("PD", p, "r--")])
+    rows = [("FTDSMC", f), ("PD", p)]
+    results.write_metrics(out / "metrics.csv", rows)
+    print()
+    print(results.metrics_table(rows))
+    print()
+
+    comp_rows = []
+    if not a.skip_hosts:
+        ssp_path = out / "closed_loop.ssp"
+        cont_path = out / "closed_loop_container.fmu"
+        ssp.build_ssp(plant, ctrl, ssp_path, mode=1, t_end=t_end, h=h)
+        container.build_container(plant, ctrl, cont_path, mode=1, t_end=t_end, h=h)
+        hosts = (
+            ("libcosim (SSP, parallel Jacobi)", lambda: compare.libcosim_eta(ssp_path, plant, t_end, h)),
+            ("fmpy.ssp (SSP, Jacobi)", lambda: compare.fmpy_ssp_eta(ssp_path, plant, t_end, h)),
+            ("fmpy container FMU", lambda: compare.container_eta(cont_path, plant, t_end, h)),
+        )
+        for label, fn in hosts:
+            w0 = time.perf_counter()
+            try:
+                t, eta, _ = fn()
+                d, n = results.max_abs_diff(f, h, t, eta)
+                status = "ok"
+            except Exception as e:  # report, keep going: the other hosts still say something
+                d, n, status = [float("nan")] * 5, 0, f"failed: {type(e).__name__}: {e}"
+            wall = time.perf_counter() - w0
+            comp_rows.append((label, d, n, wall, status))
+            print(f"{label:<34} max|eta - eta_fmpy| = " + " ".join(f"{x:.3e}" for x in d)
+                  + f"  ({n} samples, {wall:.1f} s) {status}", flush=True)
+    with open(out / "comparison.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["host", "samples", "wall_s", "status"] + [f"max_abs_d_eta_{ax}" for ax in AXES])
+        for label, d, n, wall, status in comp_rows:
+            w.writerow([label, n, f"{wall:.2f}", status] + [f"{x:.6e}" for x in d])
+    print(f"\nresults in {out}")
+    if any(r[4] != "ok" for r in comp_rows):
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
