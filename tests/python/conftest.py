@@ -1,0 +1,92 @@
+"""Shared fixtures for the Python host tests.
+
+The FMUs come from scripts/build-fmus (target/fmu/*.fmu; $UUV_FMU_DIR overrides the folder).
+Nothing is skipped when they are missing: the fixtures fail with "run scripts/build-fmus".
+The two full 100 s fmpy runs (FTDSMC and PD) are session-scoped, so each runs once per session;
+their wall times are printed in the terminal summary.
+"""
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "python"))
+
+from uuvfmu import fmus  # noqa: E402
+
+T_END = 100.0
+H = 1e-3
+TIMINGS: dict[str, float] = {}
+
+
+def _require(name: str) -> Path:
+    p = fmus.fmu_dir() / name
+    if not p.is_file():
+        pytest.fail(f"{p} is missing: run scripts/build-fmus", pytrace=False)
+    return p
+
+
+@pytest.fixture(scope="session")
+def plant_fmu() -> Path:
+    return _require(fmus.PLANT)
+
+
+@pytest.fixture(scope="session")
+def controller_fmu() -> Path:
+    return _require(fmus.CONTROLLER)
+
+
+def _run(plant_fmu, controller_fmu, mode, label):
+    from uuvfmu.master import run_closed_loop
+    w0 = time.perf_counter()
+    r = run_closed_loop(plant_fmu, controller_fmu, mode, t_end=T_END, h=H)
+    TIMINGS[f"fmpy master, {label}, {T_END:g} s at {H:g} s"] = time.perf_counter() - w0
+    return r
+
+
+@pytest.fixture(scope="session")
+def ftdsmc_run(plant_fmu, controller_fmu):
+    return _run(plant_fmu, controller_fmu, 1, "FTDSMC")
+
+
+@pytest.fixture(scope="session")
+def pd_run(plant_fmu, controller_fmu):
+    return _run(plant_fmu, controller_fmu, 2, "PD")
+
+
+@pytest.fixture(scope="session")
+def ssp_path(plant_fmu, controller_fmu, tmp_path_factory) -> Path:
+    from uuvfmu.ssp import build_ssp
+    return build_ssp(plant_fmu, controller_fmu, tmp_path_factory.mktemp("ssp") / fmus.SSP, mode=1,
+                     t_end=T_END, h=H)
+
+
+@pytest.fixture(scope="session")
+def container_path(plant_fmu, controller_fmu, tmp_path_factory) -> Path:
+    from uuvfmu.container import build_container
+    return build_container(plant_fmu, controller_fmu,
+                           tmp_path_factory.mktemp("container") / fmus.CONTAINER, mode=1, t_end=T_END, h=H)
+
+
+def timed(label: str):
+    """Context manager recording a wall time for the terminal summary."""
+    class _T:
+        def __enter__(self):
+            self.w0 = time.perf_counter()
+            return self
+
+        def __exit__(self, *exc):
+            TIMINGS[label] = time.perf_counter() - self.w0
+            return False
+    return _T()
+
+
+def pytest_terminal_summary(terminalreporter):
+    if TIMINGS:
+        terminalreporter.section("wall times")
+        for k, v in TIMINGS.items():
+            terminalreporter.write_line(f"{v:8.2f} s  {k}")

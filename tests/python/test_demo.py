@@ -1,0 +1,25 @@
+"""scripts/run_demo.py, short (5 s), writes every promised file."""
+import subprocess
+import sys
+
+from conftest import REPO, timed
+
+FILES = ["ftdsmc.csv", "pd.csv", "fig3_ftdsmc_trajectory.png", "fig4_ftdsmc_error.png",
+         "fig5_pd_trajectory.png", "fig6_pd_error.png", "control_effort.png", "metrics.csv",
+         "comparison.csv"]
+
+
+def test_demo_short(tmp_path, plant_fmu, controller_fmu):
+    out = tmp_path / "results"
+    with timed("scripts/run_demo.py --t-end 5"):
+        p = subprocess.run([sys.executable, str(REPO / "scripts" / "run_demo.py"), "--t-end", "5",
+                            "--out", str(out)], capture_output=True, text=True, timeout=900, cwd=REPO)
+    assert p.returncode == 0, p.stdout[-4000:] + p.stderr[-4000:]
+    for f in FILES:
+        assert (out / f).is_file(), f
+        assert (out / f).stat().st_size > 0, f
+    assert "late RMS" in p.stdout
+    header = (out / "ftdsmc.csv").read_text().splitlines()[0].split(",")
+    assert header[0] == "t" and {"eta_d_1", "eta_5", "e_3", "tau_2", "s_4"} <= set(header)
+    comp = (out / "comparison.csv").read_text().splitlines()
+    assert len(comp) == 4, comp       # header + libcosim + fmpy.ssp + container

@@ -1,0 +1,57 @@
+"""The SSP in OSP libcosim (libcosimpy): both FMUs instantiated, connected, stepped to 100 s.
+
+libcosim steps the instances in parallel (fixed_step_algorithm) and transfers outputs to inputs
+after each step, so the plant integrates [t_k, t_k + h] with the tau the controller computed from
+the plant outputs of t_{k-1}: a one-step delay compared with our Gauss-Seidel master. The paper's
+accuracy claim (late RMS < 1e-4 on every axis) must survive that delay; the threshold is NOT
+loosened for libcosim: a failure here is a finding to report.
+"""
+import numpy as np
+import pytest
+
+from conftest import H, T_END, timed
+from uuvfmu import names, results
+
+
+@pytest.fixture(scope="module")
+def cosim(ssp_path):
+    from uuvfmu.cosim import run_ssp
+    with timed(f"libcosim SSP, FTDSMC, {T_END:g} s at {H:g} s"):
+        return run_ssp(ssp_path, t_end=T_END, h=H)
+
+
+def test_both_instantiated(cosim):
+    assert cosim.n_slaves == 2
+    assert set(cosim.slaves) == {"plant", "controller"}
+    assert None not in cosim.slaves.values()
+
+
+def test_stepped_to_the_end(cosim):
+    n = int(round(T_END / H))
+    assert len(cosim.t) == n, len(cosim.t)
+    assert cosim.t[0] == pytest.approx(H)
+    assert cosim.t[-1] == pytest.approx(T_END)
+
+
+def test_connected(cosim, plant_fmu):
+    eta = cosim.vector("plant", "eta")
+    tau = cosim.vector("controller", "tau")
+    e = cosim.vector("controller", "e")
+    assert np.all(np.isfinite(eta)) and np.all(np.isfinite(tau))
+    # tau reaches the plant: the plant moves from eta(0) = 0 to the reference (|y|, |z| ~ 1 m)
+    assert np.max(np.abs(eta[:, 1])) > 0.5 and np.max(np.abs(eta[:, 2])) > 0.5
+    # eta reaches the controller: its error shrinks from the initial [0, -1, -1, .2, -.2]
+    assert np.all(np.abs(e[-1]) < 0.02)
+
+
+def test_ftdsmc_late_rms_below_1e_4(cosim):
+    e = cosim.vector("controller", "e")
+    rms = np.sqrt(np.mean(e[cosim.t >= 0.5 * T_END] ** 2, axis=0))
+    print("libcosim FTDSMC late RMS", rms)
+    assert np.all(rms < 1e-4), rms
+
+
+def test_difference_to_fmpy_master_reported(cosim, ftdsmc_run):
+    d, n = results.max_abs_diff(ftdsmc_run, H, cosim.t, cosim.vector("plant", "eta"))
+    print(f"libcosim vs fmpy master: max |d eta| = {d} over {n} samples (one-step-delay coupling)")
+    assert n == len(cosim.t) and np.all(np.isfinite(d))
