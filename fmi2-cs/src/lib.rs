@@ -1,1 +1,298 @@
-//! Placeholder (being written).
+//! # fmi2-cs: a generic FMI 2.0 Co-Simulation export layer
+//!
+//! This crate owns every `extern "C"` function of an FMU. An FMU crate supplies only a
+//! variable table (a [`ModelDescription`]) and a model (an implementation of [`Fmi2Model`]),
+//! then calls [`export_fmi2_cs!`] once. No `unsafe` is needed in the FMU crate.
+//!
+//! ## Writing an FMU crate
+//!
+//! ```ignore
+//! // Cargo.toml: [lib] crate-type = ["cdylib", "rlib"]; dependency fmi2-cs, serde.
+//! // build.rs (hides the non-fmi2 symbols of the static libraries, e.g. fmi-sys's
+//! // `callback_log`, so that `nm -D --defined-only` shows only fmi2*):
+//! //     fn main() { println!("cargo:rustc-cdylib-link-arg=-Wl,--exclude-libs,ALL"); }
+//! use fmi2_cs::{Fmi2Model, ModelDescription, RealVar, StepError, Values};
+//! use std::sync::LazyLock;
+//!
+//! // value references, dense per type from 0
+//! const U: u32 = 0; const Y: u32 = 1; const T: u32 = 2;
+//!
+//! static DESC: LazyLock<ModelDescription> = LazyLock::new(|| {
+//!     ModelDescription::builder("lag", "first-order lag")
+//!         .author("me").version("1.0")
+//!         .real(RealVar::input("u", U, "input").unit("N").start(0.0))
+//!         .real(RealVar::output("y", Y, "lagged input").unit("N").depends_on(&[]))
+//!         .real(RealVar::parameter("T", T, "time constant").unit("s").start(1.0).positive())
+//!         .default_experiment(0.0, 10.0, 0.01)
+//!         .build() // panics with a clear message if the table is wrong
+//! });
+//!
+//! pub struct Lag;
+//! impl Fmi2Model for Lag {
+//!     type State = f64; // plain data
+//!     fn description() -> &'static ModelDescription { &DESC }
+//!     fn initialize(v: &Values, _t0: f64) -> Result<f64, String> { Ok(v.real(U)) }
+//!     fn update_outputs(x: &f64, v: &mut Values, _t: f64) -> Result<(), String> {
+//!         v.set_real(Y, *x);
+//!         Ok(())
+//!     }
+//!     fn do_step(x: &mut f64, v: &Values, _t: f64, h: f64) -> Result<(), StepError> {
+//!         *x += h / v.real(T) * (v.real(U) - *x);
+//!         Ok(())
+//!     }
+//! }
+//! fmi2_cs::export_fmi2_cs!(Lag);
+//!
+//! #[test]
+//! fn table_is_valid() { let _ = Lag::description(); }
+//! ```
+//!
+//! The modelDescription.xml is [`ModelDescription::to_xml`] (write it from a small binary of
+//! the FMU crate); its GUID ([`ModelDescription::guid`]) is a UUID v5 of the XML content and
+//! `fmi2Instantiate` compares the host's GUID with it, so the binary and the XML can never
+//! disagree silently.
+//!
+//! ## Behaviour (FMI 2.0 CS)
+//!
+//! * **State machine** (section 4.2.4): Instantiated, InitializationMode, StepComplete,
+//!   StepFailed, StepCanceled (never entered), Terminated, Error, Fatal. A call in a state
+//!   the standard does not allow logs `"fmi2XXX: illegal call sequence (state ...)"` and
+//!   returns `fmi2Error`. **Argument and sequence errors are rejected without damaging the
+//!   instance** (as the Modelica Reference-FMUs do): the call changes nothing and the host
+//!   may go on. A model error in `do_step` (`StepError::Error`) moves the instance to
+//!   Error; a `StepError::Discard` to StepFailed (with `fmi2Terminated` = true and
+//!   `fmi2LastSuccessfulTime` = the last good time). An `initialize` error leaves the
+//!   instance in initialization mode. Only a panic makes the instance Fatal (then only
+//!   `fmi2FreeInstance` is accepted).
+//! * **Checks** (each `fmi2Error` + a log message naming the call and the variable; arrays
+//!   are checked completely before anything is written): NULL arrays with `nvr > 0`,
+//!   unknown value references (value references are per type: an Integer vr passed to
+//!   `fmi2GetReal` is simply an unknown Real vr), setting an output, setting a parameter
+//!   after initialization, NaN/inf, values outside min/max (inclusive), `positive()`
+//!   violations. `fmi2Boolean`: any non-zero value is true.
+//! * **Time**: `fmi2DoStep` requires `h > 0` finite, `currentCommunicationPoint` equal to
+//!   the instance time within `1e-9 * max(1, |t|)`, and not stepping past a defined
+//!   stopTime (same tolerance). On success the instance time is `t + h`.
+//! * **Lazy outputs**: a set of an input/parameter, a step or a state restore marks the
+//!   outputs dirty; the next get of an output recomputes them once (in initialization mode
+//!   through `initialize` into a scratch state that is not committed). Gets of inputs and
+//!   parameters return the stored value.
+//! * **Steps are transactional**: the layer steps a copy of the model state and commits it
+//!   only on success. The success paths of `fmi2SetReal`, `fmi2GetReal` and `fmi2DoStep` do
+//!   not allocate when logging is off (tested with a counting allocator).
+//! * **Logging**: categories `logEvents`, `logStatusWarning`, `logStatusDiscard`,
+//!   `logStatusError`, `logStatusFatal`, `logAll` plus the model's. Errors, discards and
+//!   fatals are always logged; debug messages (`logEvents`) only when enabled. The host
+//!   logger is called with the format `"%s"` and the message as its argument.
+//! * **FMU state**: get/set/free/serialize/deserialize. The serialized form is
+//!   `b"FMI2CSst" | format version (u32 LE) | GUID | postcard payload`; deserialization
+//!   rejects truncated blobs, wrong magic, other versions, other GUIDs, trailing bytes and
+//!   payloads whose value counts do not match the model.
+//! * **Test hook**: an instance named [`PANIC_ON_STEP_INSTANCE_NAME`]
+//!   (`__fmi2cs_panic_on_step__`) panics inside `fmi2DoStep`, so tests can prove that a
+//!   panic comes back as `fmi2Fatal` instead of unwinding into the host.
+
+pub mod abi;
+mod description;
+mod instance;
+mod resource;
+pub mod units;
+mod values;
+
+/// The raw FMI 2.0 types and function-pointer types (`fmi_sys::fmi2`), so FMU crates need
+/// no direct fmi-sys dependency.
+pub use fmi_sys::fmi2 as sys;
+
+pub use description::{
+    BooleanVar, Causality, DefaultExperiment, IntegerVar, ModelDescription,
+    ModelDescriptionBuilder, RealVar, STANDARD_LOG_CATEGORIES, StringVar, VarType, Variable,
+};
+pub use instance::{MachineState, PANIC_ON_STEP_INSTANCE_NAME, STATE_FORMAT_VERSION, STATE_MAGIC};
+pub use resource::parse_resource_location;
+pub use units::BaseUnit;
+pub use values::Values;
+
+/// A model that the layer exports as an FMI 2.0 Co-Simulation FMU.
+pub trait Fmi2Model: Sized + 'static {
+    /// Internal (non-variable) state captured by `fmi2GetFMUstate`: plain data, no heap needed.
+    type State: Clone + serde::Serialize + serde::de::DeserializeOwned + Send + 'static;
+    /// The static interface (built once, e.g. in a `std::sync::LazyLock` in the FMU crate).
+    fn description() -> &'static ModelDescription;
+    /// Build the internal state from the current parameter and input values at `start_time`.
+    /// Called at `fmi2ExitInitializationMode`, and lazily in initialization mode when an
+    /// output is read (so outputs are right there). Cross-variable checks go here
+    /// (`Err` => `fmi2Error` + log; the instance stays in initialization mode).
+    fn initialize(values: &Values, start_time: f64) -> Result<Self::State, String>;
+    /// Write every output into `values` from the state and the current inputs at `time`
+    /// (direct feedthrough). Called lazily by the layer when an output is read after an
+    /// input changed, a step, or a state restore. Must not allocate.
+    fn update_outputs(state: &Self::State, values: &mut Values, time: f64) -> Result<(), String>;
+    /// Advance the internal state over `[t, t + h]` with the inputs held. Must not allocate.
+    /// On `Err` the layer discards the changes (it steps a copy).
+    fn do_step(state: &mut Self::State, values: &Values, t: f64, h: f64) -> Result<(), StepError>;
+}
+
+/// Why a step failed.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum StepError {
+    /// The model cannot represent the state (e.g. pitch at ±90°): `fmi2Discard`, the
+    /// instance goes to StepFailed and keeps its last good state and outputs.
+    Discard(String),
+    /// Anything else: `fmi2Error`, the instance goes to the Error state.
+    Error(String),
+}
+
+/// Expands to the 34 FMI 2.0 Co-Simulation functions for model type `$model`, each a
+/// `#[unsafe(no_mangle)] pub unsafe extern "C" fn` forwarding to [`abi`], plus a
+/// compile-time check of every signature against fmi-sys's function-pointer types.
+#[macro_export]
+macro_rules! export_fmi2_cs {
+    ($model:ty) => {
+        $crate::__fmi2_fn!(unsafe fmi2GetTypesPlatform / fmi2GetTypesPlatformTYPE() -> *const ::std::ffi::c_char;
+            $crate::abi::get_types_platform());
+        $crate::__fmi2_fn!(unsafe fmi2GetVersion / fmi2GetVersionTYPE() -> *const ::std::ffi::c_char;
+            $crate::abi::get_version());
+        $crate::__fmi2_fn!(unsafe fmi2SetDebugLogging / fmi2SetDebugLoggingTYPE(c: $crate::sys::fmi2Component,
+            loggingOn: $crate::sys::fmi2Boolean, nCategories: usize,
+            categories: *const $crate::sys::fmi2String) -> $crate::sys::fmi2Status;
+            $crate::abi::set_debug_logging::<$model>(c, loggingOn, nCategories, categories));
+        $crate::__fmi2_fn!(unsafe fmi2Instantiate / fmi2InstantiateTYPE(instanceName: $crate::sys::fmi2String,
+            fmuType: $crate::sys::fmi2Type, fmuGUID: $crate::sys::fmi2String,
+            fmuResourceLocation: $crate::sys::fmi2String,
+            functions: *const $crate::sys::fmi2CallbackFunctions,
+            visible: $crate::sys::fmi2Boolean, loggingOn: $crate::sys::fmi2Boolean)
+            -> $crate::sys::fmi2Component;
+            $crate::abi::instantiate::<$model>(instanceName, fmuType, fmuGUID,
+                fmuResourceLocation, functions, visible, loggingOn));
+        $crate::__fmi2_fn!(unsafe fmi2FreeInstance / fmi2FreeInstanceTYPE(c: $crate::sys::fmi2Component) -> ();
+            $crate::abi::free_instance::<$model>(c));
+        $crate::__fmi2_fn!(unsafe fmi2SetupExperiment / fmi2SetupExperimentTYPE(c: $crate::sys::fmi2Component,
+            toleranceDefined: $crate::sys::fmi2Boolean, tolerance: $crate::sys::fmi2Real,
+            startTime: $crate::sys::fmi2Real, stopTimeDefined: $crate::sys::fmi2Boolean,
+            stopTime: $crate::sys::fmi2Real) -> $crate::sys::fmi2Status;
+            $crate::abi::setup_experiment::<$model>(c, toleranceDefined, tolerance, startTime,
+                stopTimeDefined, stopTime));
+        $crate::__fmi2_fn!(unsafe fmi2EnterInitializationMode / fmi2EnterInitializationModeTYPE(c: $crate::sys::fmi2Component)
+            -> $crate::sys::fmi2Status; $crate::abi::enter_initialization_mode::<$model>(c));
+        $crate::__fmi2_fn!(unsafe fmi2ExitInitializationMode / fmi2ExitInitializationModeTYPE(c: $crate::sys::fmi2Component)
+            -> $crate::sys::fmi2Status; $crate::abi::exit_initialization_mode::<$model>(c));
+        $crate::__fmi2_fn!(unsafe fmi2Terminate / fmi2TerminateTYPE(c: $crate::sys::fmi2Component)
+            -> $crate::sys::fmi2Status; $crate::abi::terminate::<$model>(c));
+        $crate::__fmi2_fn!(unsafe fmi2Reset / fmi2ResetTYPE(c: $crate::sys::fmi2Component)
+            -> $crate::sys::fmi2Status; $crate::abi::reset::<$model>(c));
+        $crate::__fmi2_fn!(unsafe fmi2GetReal / fmi2GetRealTYPE(c: $crate::sys::fmi2Component,
+            vr: *const $crate::sys::fmi2ValueReference, nvr: usize,
+            value: *mut $crate::sys::fmi2Real) -> $crate::sys::fmi2Status;
+            $crate::abi::get_real::<$model>(c, vr, nvr, value));
+        $crate::__fmi2_fn!(unsafe fmi2GetInteger / fmi2GetIntegerTYPE(c: $crate::sys::fmi2Component,
+            vr: *const $crate::sys::fmi2ValueReference, nvr: usize,
+            value: *mut $crate::sys::fmi2Integer) -> $crate::sys::fmi2Status;
+            $crate::abi::get_integer::<$model>(c, vr, nvr, value));
+        $crate::__fmi2_fn!(unsafe fmi2GetBoolean / fmi2GetBooleanTYPE(c: $crate::sys::fmi2Component,
+            vr: *const $crate::sys::fmi2ValueReference, nvr: usize,
+            value: *mut $crate::sys::fmi2Boolean) -> $crate::sys::fmi2Status;
+            $crate::abi::get_boolean::<$model>(c, vr, nvr, value));
+        $crate::__fmi2_fn!(unsafe fmi2GetString / fmi2GetStringTYPE(c: $crate::sys::fmi2Component,
+            vr: *const $crate::sys::fmi2ValueReference, nvr: usize,
+            value: *mut $crate::sys::fmi2String) -> $crate::sys::fmi2Status;
+            $crate::abi::get_string::<$model>(c, vr, nvr, value));
+        $crate::__fmi2_fn!(unsafe fmi2SetReal / fmi2SetRealTYPE(c: $crate::sys::fmi2Component,
+            vr: *const $crate::sys::fmi2ValueReference, nvr: usize,
+            value: *const $crate::sys::fmi2Real) -> $crate::sys::fmi2Status;
+            $crate::abi::set_real::<$model>(c, vr, nvr, value));
+        $crate::__fmi2_fn!(unsafe fmi2SetInteger / fmi2SetIntegerTYPE(c: $crate::sys::fmi2Component,
+            vr: *const $crate::sys::fmi2ValueReference, nvr: usize,
+            value: *const $crate::sys::fmi2Integer) -> $crate::sys::fmi2Status;
+            $crate::abi::set_integer::<$model>(c, vr, nvr, value));
+        $crate::__fmi2_fn!(unsafe fmi2SetBoolean / fmi2SetBooleanTYPE(c: $crate::sys::fmi2Component,
+            vr: *const $crate::sys::fmi2ValueReference, nvr: usize,
+            value: *const $crate::sys::fmi2Boolean) -> $crate::sys::fmi2Status;
+            $crate::abi::set_boolean::<$model>(c, vr, nvr, value));
+        $crate::__fmi2_fn!(unsafe fmi2SetString / fmi2SetStringTYPE(c: $crate::sys::fmi2Component,
+            vr: *const $crate::sys::fmi2ValueReference, nvr: usize,
+            value: *const $crate::sys::fmi2String) -> $crate::sys::fmi2Status;
+            $crate::abi::set_string::<$model>(c, vr, nvr, value));
+        $crate::__fmi2_fn!(unsafe fmi2GetFMUstate / fmi2GetFMUstateTYPE(c: $crate::sys::fmi2Component,
+            FMUstate: *mut $crate::sys::fmi2FMUstate) -> $crate::sys::fmi2Status;
+            $crate::abi::get_fmu_state::<$model>(c, FMUstate));
+        $crate::__fmi2_fn!(unsafe fmi2SetFMUstate / fmi2SetFMUstateTYPE(c: $crate::sys::fmi2Component,
+            FMUstate: $crate::sys::fmi2FMUstate) -> $crate::sys::fmi2Status;
+            $crate::abi::set_fmu_state::<$model>(c, FMUstate));
+        $crate::__fmi2_fn!(unsafe fmi2FreeFMUstate / fmi2FreeFMUstateTYPE(c: $crate::sys::fmi2Component,
+            FMUstate: *mut $crate::sys::fmi2FMUstate) -> $crate::sys::fmi2Status;
+            $crate::abi::free_fmu_state::<$model>(c, FMUstate));
+        $crate::__fmi2_fn!(unsafe fmi2SerializedFMUstateSize / fmi2SerializedFMUstateSizeTYPE(c: $crate::sys::fmi2Component,
+            FMUstate: $crate::sys::fmi2FMUstate, size: *mut usize) -> $crate::sys::fmi2Status;
+            $crate::abi::serialized_fmu_state_size::<$model>(c, FMUstate, size));
+        $crate::__fmi2_fn!(unsafe fmi2SerializeFMUstate / fmi2SerializeFMUstateTYPE(c: $crate::sys::fmi2Component,
+            FMUstate: $crate::sys::fmi2FMUstate, serializedState: *mut $crate::sys::fmi2Byte,
+            size: usize) -> $crate::sys::fmi2Status;
+            $crate::abi::serialize_fmu_state::<$model>(c, FMUstate, serializedState, size));
+        $crate::__fmi2_fn!(unsafe fmi2DeSerializeFMUstate / fmi2DeSerializeFMUstateTYPE(c: $crate::sys::fmi2Component,
+            serializedState: *const $crate::sys::fmi2Byte, size: usize,
+            FMUstate: *mut $crate::sys::fmi2FMUstate) -> $crate::sys::fmi2Status;
+            $crate::abi::deserialize_fmu_state::<$model>(c, serializedState, size, FMUstate));
+        $crate::__fmi2_fn!(unsafe fmi2GetDirectionalDerivative / fmi2GetDirectionalDerivativeTYPE(c: $crate::sys::fmi2Component,
+            vUnknown_ref: *const $crate::sys::fmi2ValueReference, nUnknown: usize,
+            vKnown_ref: *const $crate::sys::fmi2ValueReference, nKnown: usize,
+            dvKnown: *const $crate::sys::fmi2Real, dvUnknown: *mut $crate::sys::fmi2Real)
+            -> $crate::sys::fmi2Status;
+            $crate::abi::get_directional_derivative::<$model>(c));
+        $crate::__fmi2_fn!(unsafe fmi2SetRealInputDerivatives / fmi2SetRealInputDerivativesTYPE(c: $crate::sys::fmi2Component,
+            vr: *const $crate::sys::fmi2ValueReference, nvr: usize,
+            order: *const $crate::sys::fmi2Integer, value: *const $crate::sys::fmi2Real)
+            -> $crate::sys::fmi2Status;
+            $crate::abi::set_real_input_derivatives::<$model>(c));
+        $crate::__fmi2_fn!(unsafe fmi2GetRealOutputDerivatives / fmi2GetRealOutputDerivativesTYPE(c: $crate::sys::fmi2Component,
+            vr: *const $crate::sys::fmi2ValueReference, nvr: usize,
+            order: *const $crate::sys::fmi2Integer, value: *mut $crate::sys::fmi2Real)
+            -> $crate::sys::fmi2Status;
+            $crate::abi::get_real_output_derivatives::<$model>(c));
+        $crate::__fmi2_fn!(unsafe fmi2DoStep / fmi2DoStepTYPE(c: $crate::sys::fmi2Component,
+            currentCommunicationPoint: $crate::sys::fmi2Real,
+            communicationStepSize: $crate::sys::fmi2Real,
+            noSetFMUStatePriorToCurrentPoint: $crate::sys::fmi2Boolean)
+            -> $crate::sys::fmi2Status;
+            $crate::abi::do_step::<$model>(c, currentCommunicationPoint, communicationStepSize,
+                noSetFMUStatePriorToCurrentPoint));
+        $crate::__fmi2_fn!(unsafe fmi2CancelStep / fmi2CancelStepTYPE(c: $crate::sys::fmi2Component)
+            -> $crate::sys::fmi2Status; $crate::abi::cancel_step::<$model>(c));
+        $crate::__fmi2_fn!(unsafe fmi2GetStatus / fmi2GetStatusTYPE(c: $crate::sys::fmi2Component,
+            s: $crate::sys::fmi2StatusKind, value: *mut $crate::sys::fmi2Status)
+            -> $crate::sys::fmi2Status; $crate::abi::get_status::<$model>(c, s, value));
+        $crate::__fmi2_fn!(unsafe fmi2GetRealStatus / fmi2GetRealStatusTYPE(c: $crate::sys::fmi2Component,
+            s: $crate::sys::fmi2StatusKind, value: *mut $crate::sys::fmi2Real)
+            -> $crate::sys::fmi2Status; $crate::abi::get_real_status::<$model>(c, s, value));
+        $crate::__fmi2_fn!(unsafe fmi2GetIntegerStatus / fmi2GetIntegerStatusTYPE(c: $crate::sys::fmi2Component,
+            s: $crate::sys::fmi2StatusKind, value: *mut $crate::sys::fmi2Integer)
+            -> $crate::sys::fmi2Status; $crate::abi::get_integer_status::<$model>(c, s, value));
+        $crate::__fmi2_fn!(unsafe fmi2GetBooleanStatus / fmi2GetBooleanStatusTYPE(c: $crate::sys::fmi2Component,
+            s: $crate::sys::fmi2StatusKind, value: *mut $crate::sys::fmi2Boolean)
+            -> $crate::sys::fmi2Status; $crate::abi::get_boolean_status::<$model>(c, s, value));
+        $crate::__fmi2_fn!(unsafe fmi2GetStringStatus / fmi2GetStringStatusTYPE(c: $crate::sys::fmi2Component,
+            s: $crate::sys::fmi2StatusKind, value: *mut $crate::sys::fmi2String)
+            -> $crate::sys::fmi2Status; $crate::abi::get_string_status::<$model>(c, s, value));
+    };
+}
+
+/// Implementation detail of [`export_fmi2_cs!`]: one exported function plus its signature
+/// check against `fmi_sys::fmi2::<name>TYPE`.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi2_fn {
+    (unsafe $name:ident / $ty:ident($($arg:ident: $t:ty),* $(,)?) -> $ret:ty; $body:expr) => {
+        #[doc = concat!("FMI 2.0 `", stringify!($name), "` (generated by `fmi2_cs::export_fmi2_cs!`).")]
+        ///
+        /// # Safety
+        /// The caller upholds the FMI 2.0 calling contract (see `fmi2_cs::abi`).
+        #[unsafe(no_mangle)]
+        #[allow(non_snake_case, unused_variables, unused_unsafe)]
+        pub unsafe extern "C" fn $name($($arg: $t),*) -> $ret {
+            // SAFETY: the host upholds the FMI 2.0 contract for these arguments, which is
+            // exactly the contract of the fmi2_cs::abi function (it checks NULLs itself).
+            unsafe { $body }
+        }
+        // Compile-time check: the signature is exactly the standard header's.
+        const _: $crate::sys::$ty = Some($name);
+    };
+}

@@ -1,0 +1,757 @@
+//! The generic bodies of the 34 FMI 2.0 CS functions. [`export_fmi2_cs!`](crate::export_fmi2_cs)
+//! generates one `extern "C"` forwarder per function in the FMU crate.
+//!
+//! Every function that takes a component: returns `fmi2Error` for a NULL component (no
+//! logger to report to), checks the call against the state machine (an illegal call is
+//! logged as "fmi2XXX: illegal call sequence (state ...)" and returns `fmi2Error` without
+//! changing the instance), checks its arguments completely before changing anything, and
+//! runs inside `catch_unwind`: a panic is logged and returns `fmi2Fatal`, and the instance
+//! becomes Fatal (only `fmi2FreeInstance` is then accepted).
+//!
+//! # Safety
+//! All functions here are `unsafe` because they dereference the host's raw pointers. The
+//! caller (the host, through the generated forwarders) must uphold the FMI 2.0 contract:
+//! `c` is NULL or a component returned by `fmi2Instantiate` of this FMU and not yet freed,
+//! not used concurrently from two threads; arrays have at least `nvr` elements; strings
+//! are NUL-terminated; FMU state pointers come from this FMU.
+
+use crate::instance::{
+    DISCARD, Dynamic, ERROR, FATAL, Failure, HostLogger, Instance, MachineState, OK, Res, allowed,
+    deserialize_state, serialize_state,
+};
+use crate::resource::parse_resource_location;
+use crate::sys::{
+    fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer,
+    fmi2Real, fmi2Status, fmi2StatusKind, fmi2String, fmi2Type, fmi2ValueReference,
+};
+use crate::{Fmi2Model, sys};
+use std::ffi::{CStr, CString, c_char};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::ptr;
+
+/// Compile-time proof that an instance can move between threads.
+#[allow(dead_code)]
+fn instance_is_send<M: Fmi2Model>() {
+    fn is_send<T: Send>() {}
+    is_send::<Instance<M>>();
+}
+
+fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = p.downcast_ref::<&str>() {
+        (*s).to_owned()
+    } else if let Some(s) = p.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "non-string panic payload".to_owned()
+    }
+}
+
+/// The common wrapper: NULL check, state check, catch_unwind, logging of failures.
+///
+/// # Safety
+/// `c` is NULL or a live component of model `M` (see the module docs).
+unsafe fn with_instance<M: Fmi2Model>(
+    c: fmi2Component,
+    func: &'static str,
+    allowed_states: u16,
+    f: impl FnOnce(&mut Instance<M>) -> Res,
+) -> fmi2Status {
+    if c.is_null() {
+        return ERROR;
+    }
+    let p = c.cast::<Instance<M>>();
+    let r = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: per this function's contract `p` points to a live Instance<M> that nobody
+        // else accesses during this call.
+        let inst = unsafe { &mut *p };
+        if !inst.state_allowed(allowed_states) {
+            inst.log_status(
+                ERROR,
+                &format!("{func}: illegal call sequence (state {:?})", inst.machine()),
+            );
+            return ERROR;
+        }
+        match f(inst) {
+            Ok(s) => s,
+            Err(Failure::Error(m)) => {
+                inst.log_status(ERROR, &format!("{func}: {m}"));
+                ERROR
+            }
+            Err(Failure::Discard(m)) => {
+                inst.log_status(DISCARD, &format!("{func}: {m}"));
+                DISCARD
+            }
+        }
+    }));
+    match r {
+        Ok(s) => s,
+        Err(payload) => {
+            let msg = panic_message(&*payload);
+            let _ = catch_unwind(AssertUnwindSafe(|| {
+                // SAFETY: as above; the closure that panicked no longer borrows the instance.
+                let inst = unsafe { &mut *p };
+                inst.d.machine = MachineState::Fatal;
+                inst.log_status(FATAL, &format!("{func}: internal error (panic): {msg}"));
+            }));
+            FATAL
+        }
+    }
+}
+
+/// A slice from a C array; `None` for NULL with `n > 0`.
+///
+/// # Safety
+/// If non-NULL, `p` points to `n` valid, initialized `T`s that outlive `'a`.
+unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
+    if n == 0 {
+        Some(&[])
+    } else if p.is_null() {
+        None
+    } else {
+        // SAFETY: non-NULL and, per the contract, valid for `n` elements.
+        Some(unsafe { std::slice::from_raw_parts(p, n) })
+    }
+}
+
+/// A mutable slice from a C array; `None` for NULL with `n > 0`.
+///
+/// # Safety
+/// If non-NULL, `p` points to `n` writable `T`s, not aliased, that outlive `'a`.
+unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
+    if n == 0 {
+        Some(&mut [])
+    } else if p.is_null() {
+        None
+    } else {
+        // SAFETY: non-NULL and, per the contract, valid and unaliased for `n` elements.
+        Some(unsafe { std::slice::from_raw_parts_mut(p, n) })
+    }
+}
+
+fn null_array<T>() -> Result<T, Failure> {
+    Err(Failure::Error(
+        "NULL value reference or value array with nvr > 0".into(),
+    ))
+}
+
+/// `fmi2GetTypesPlatform`
+pub fn get_types_platform() -> *const c_char {
+    c"default".as_ptr()
+}
+
+/// `fmi2GetVersion`
+pub fn get_version() -> *const c_char {
+    c"2.0".as_ptr()
+}
+
+/// `fmi2SetDebugLogging`
+///
+/// # Safety
+/// See the module docs.
+pub unsafe fn set_debug_logging<M: Fmi2Model>(
+    c: fmi2Component,
+    logging_on: fmi2Boolean,
+    n: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance::<M>(c, "fmi2SetDebugLogging", allowed::ANY_BUT_FATAL, |inst| {
+            if n == 0 {
+                return inst.set_debug_logging(logging_on != 0, None);
+            }
+            // SAFETY: the host passes `n` category pointers.
+            let Some(ptrs) = slice(categories, n) else {
+                return Err(Failure::Error(
+                    "NULL categories with nCategories > 0".into(),
+                ));
+            };
+            let mut cats = Vec::with_capacity(n);
+            for &p in ptrs {
+                if p.is_null() {
+                    return Err(Failure::Error("NULL category name".into()));
+                }
+                // SAFETY: non-NULL, NUL-terminated per the contract.
+                cats.push(CStr::from_ptr(p));
+            }
+            inst.set_debug_logging(logging_on != 0, Some(&cats))
+        })
+    }
+}
+
+/// `fmi2Instantiate`
+///
+/// # Safety
+/// String arguments are NULL or NUL-terminated; `functions` is NULL or points to a valid
+/// `fmi2CallbackFunctions`.
+pub unsafe fn instantiate<M: Fmi2Model>(
+    instance_name: fmi2String,
+    fmu_type: fmi2Type,
+    guid: fmi2String,
+    resource_location: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    _visible: fmi2Boolean,
+    logging_on: fmi2Boolean,
+) -> fmi2Component {
+    let r = catch_unwind(AssertUnwindSafe(|| {
+        if functions.is_null() {
+            return ptr::null_mut();
+        }
+        // SAFETY: non-NULL and valid per the contract; the struct is plain data (copied).
+        let cb = unsafe { *functions };
+        let host = HostLogger {
+            logger: cb.logger,
+            env: cb.componentEnvironment,
+        };
+        if host.logger.is_none() {
+            return ptr::null_mut();
+        }
+        let cstr = |p: fmi2String| -> Option<CString> {
+            // SAFETY: non-NULL strings are NUL-terminated per the contract; copied at once.
+            (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) }.to_owned())
+        };
+        let name = cstr(instance_name).unwrap_or_default();
+        let fail = |msg: String| {
+            host.log(
+                &name,
+                ERROR,
+                c"logStatusError",
+                &format!("fmi2Instantiate: {msg}"),
+            );
+            ptr::null_mut()
+        };
+        if name.is_empty() {
+            return fail("the instance name is NULL or empty".into());
+        }
+        let desc = M::description();
+        match cstr(guid) {
+            None => return fail("the GUID is NULL".into()),
+            Some(g) if g.as_bytes() != desc.guid().as_bytes() => {
+                return fail(format!(
+                    "GUID mismatch: the host passed {} but this binary implements {} (model description and binary out of sync?)",
+                    g.to_string_lossy(),
+                    desc.guid()
+                ));
+            }
+            _ => {}
+        }
+        if fmu_type != sys::fmi2Type_fmi2CoSimulation {
+            return fail(format!(
+                "fmuType {fmu_type} is not supported: this FMU implements Co-Simulation only (fmi2CoSimulation = 1)"
+            ));
+        }
+        let resources =
+            cstr(resource_location).and_then(|s| parse_resource_location(&s.to_string_lossy()));
+        let inst = Box::new(Instance::<M>::new(name, host, logging_on != 0, resources));
+        Box::into_raw(inst).cast()
+    }));
+    r.unwrap_or(ptr::null_mut())
+}
+
+/// `fmi2FreeInstance` (accepted in every state, including Fatal).
+///
+/// # Safety
+/// See the module docs; `c` must not be used afterwards.
+pub unsafe fn free_instance<M: Fmi2Model>(c: fmi2Component) {
+    if c.is_null() {
+        return;
+    }
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: `c` was produced by Box::into_raw in `instantiate` and is freed once.
+        drop(unsafe { Box::from_raw(c.cast::<Instance<M>>()) });
+    }));
+}
+
+/// `fmi2SetupExperiment`
+///
+/// # Safety
+/// See the module docs.
+pub unsafe fn setup_experiment<M: Fmi2Model>(
+    c: fmi2Component,
+    _tolerance_defined: fmi2Boolean,
+    _tolerance: fmi2Real,
+    start_time: fmi2Real,
+    stop_time_defined: fmi2Boolean,
+    stop_time: fmi2Real,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance::<M>(c, "fmi2SetupExperiment", allowed::INSTANTIATED, |i| {
+            i.setup_experiment(start_time, (stop_time_defined != 0).then_some(stop_time))
+        })
+    }
+}
+
+macro_rules! simple {
+    ($(#[$m:meta])* $fn:ident, $name:literal, $allowed:expr, $method:ident) => {
+        $(#[$m])*
+        ///
+        /// # Safety
+        /// See the module docs.
+        pub unsafe fn $fn<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
+            // SAFETY: forwarded contract.
+            unsafe { with_instance::<M>(c, $name, $allowed, |i| i.$method()) }
+        }
+    };
+}
+
+simple!(
+    /// `fmi2EnterInitializationMode`
+    enter_initialization_mode,
+    "fmi2EnterInitializationMode",
+    allowed::INSTANTIATED,
+    enter_initialization_mode
+);
+simple!(
+    /// `fmi2ExitInitializationMode`
+    exit_initialization_mode,
+    "fmi2ExitInitializationMode",
+    allowed::INIT,
+    exit_initialization_mode
+);
+simple!(
+    /// `fmi2Terminate`
+    terminate,
+    "fmi2Terminate",
+    allowed::TERMINATE,
+    terminate
+);
+simple!(
+    /// `fmi2Reset`
+    reset,
+    "fmi2Reset",
+    allowed::ANY_BUT_FATAL,
+    reset
+);
+
+macro_rules! get_fn {
+    ($(#[$m:meta])* $fn:ident, $name:literal, $t:ty, $method:ident) => {
+        $(#[$m])*
+        ///
+        /// # Safety
+        /// See the module docs.
+        pub unsafe fn $fn<M: Fmi2Model>(
+            c: fmi2Component,
+            vr: *const fmi2ValueReference,
+            nvr: usize,
+            value: *mut $t,
+        ) -> fmi2Status {
+            // SAFETY: forwarded contract; arrays have `nvr` elements.
+            unsafe {
+                with_instance::<M>(c, $name, allowed::GET, |i| {
+                    let (Some(vrs), Some(out)) = (slice(vr, nvr), slice_mut(value, nvr)) else {
+                        return null_array();
+                    };
+                    i.$method(vrs, out)
+                })
+            }
+        }
+    };
+}
+
+get_fn!(
+    /// `fmi2GetReal`
+    get_real, "fmi2GetReal", fmi2Real, get_real);
+get_fn!(
+    /// `fmi2GetInteger`
+    get_integer, "fmi2GetInteger", fmi2Integer, get_integer);
+get_fn!(
+    /// `fmi2GetBoolean`
+    get_boolean, "fmi2GetBoolean", fmi2Boolean, get_boolean);
+
+/// `fmi2GetString`: the returned pointers stay valid until the next `fmi2GetString`,
+/// `fmi2Reset` or `fmi2FreeInstance` on this instance.
+///
+/// # Safety
+/// See the module docs.
+pub unsafe fn get_string<M: Fmi2Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    // SAFETY: forwarded contract; arrays have `nvr` elements.
+    unsafe {
+        with_instance::<M>(c, "fmi2GetString", allowed::GET, |i| {
+            let (Some(vrs), Some(out)) = (slice(vr, nvr), slice_mut(value, nvr)) else {
+                return null_array();
+            };
+            let strings = i.get_string(vrs)?;
+            for (o, s) in out.iter_mut().zip(strings) {
+                *o = s.as_ptr();
+            }
+            Ok(OK)
+        })
+    }
+}
+
+macro_rules! set_fn {
+    ($(#[$m:meta])* $fn:ident, $name:literal, $t:ty, $method:ident) => {
+        $(#[$m])*
+        ///
+        /// # Safety
+        /// See the module docs.
+        pub unsafe fn $fn<M: Fmi2Model>(
+            c: fmi2Component,
+            vr: *const fmi2ValueReference,
+            nvr: usize,
+            value: *const $t,
+        ) -> fmi2Status {
+            // SAFETY: forwarded contract; arrays have `nvr` elements.
+            unsafe {
+                with_instance::<M>(c, $name, allowed::SET, |i| {
+                    let (Some(vrs), Some(x)) = (slice(vr, nvr), slice(value, nvr)) else {
+                        return null_array();
+                    };
+                    i.$method(vrs, x)
+                })
+            }
+        }
+    };
+}
+
+set_fn!(
+    /// `fmi2SetReal`
+    set_real, "fmi2SetReal", fmi2Real, set_real);
+set_fn!(
+    /// `fmi2SetInteger`
+    set_integer, "fmi2SetInteger", fmi2Integer, set_integer);
+set_fn!(
+    /// `fmi2SetBoolean`
+    set_boolean, "fmi2SetBoolean", fmi2Boolean, set_boolean);
+
+/// `fmi2SetString`
+///
+/// # Safety
+/// See the module docs.
+pub unsafe fn set_string<M: Fmi2Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
+    // SAFETY: forwarded contract; arrays have `nvr` elements, strings are NUL-terminated.
+    unsafe {
+        with_instance::<M>(c, "fmi2SetString", allowed::SET, |i| {
+            let (Some(vrs), Some(x)) = (slice(vr, nvr), slice(value, nvr)) else {
+                return null_array();
+            };
+            let strs: Vec<Option<&CStr>> = x
+                .iter()
+                .map(|&p| (!p.is_null()).then(|| CStr::from_ptr(p)))
+                .collect();
+            i.set_string(vrs, &strs)
+        })
+    }
+}
+
+/// `fmi2GetFMUstate`: boxes a snapshot; reuses `*state` in place if it is non-NULL.
+///
+/// # Safety
+/// See the module docs; a non-NULL `*state` must come from this FMU and not be freed.
+pub unsafe fn get_fmu_state<M: Fmi2Model>(
+    c: fmi2Component,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance::<M>(c, "fmi2GetFMUstate", allowed::ANY_BUT_FATAL, |i| {
+            if state.is_null() {
+                return Err(Failure::Error("NULL FMUstate pointer".into()));
+            }
+            let existing = (*state).cast::<Dynamic<M::State>>();
+            if existing.is_null() {
+                *state = Box::into_raw(Box::new(i.snapshot())).cast();
+            } else {
+                // SAFETY: a non-NULL state was created by this FMU (contract).
+                i.snapshot_into(&mut *existing);
+            }
+            Ok(OK)
+        })
+    }
+}
+
+/// `fmi2SetFMUstate`: restores a snapshot exactly (machine state, time, values, model
+/// state, status flags).
+///
+/// # Safety
+/// See the module docs; `state` must come from this FMU.
+pub unsafe fn set_fmu_state<M: Fmi2Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance::<M>(c, "fmi2SetFMUstate", allowed::ANY_BUT_FATAL, |i| {
+            if state.is_null() {
+                return Err(Failure::Error("NULL FMUstate".into()));
+            }
+            // SAFETY: created by get/deserialize of this FMU (contract).
+            i.restore(&*state.cast::<Dynamic<M::State>>())
+        })
+    }
+}
+
+/// `fmi2FreeFMUstate`: frees `*state` and sets it to NULL (NULL `*state` is a no-op).
+///
+/// # Safety
+/// See the module docs.
+pub unsafe fn free_fmu_state<M: Fmi2Model>(
+    c: fmi2Component,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance::<M>(c, "fmi2FreeFMUstate", allowed::ANY_BUT_FATAL, |_| {
+            if state.is_null() {
+                return Err(Failure::Error("NULL FMUstate pointer".into()));
+            }
+            let p = (*state).cast::<Dynamic<M::State>>();
+            if !p.is_null() {
+                // SAFETY: created by Box::into_raw in this FMU and freed once.
+                drop(Box::from_raw(p));
+                *state = ptr::null_mut();
+            }
+            Ok(OK)
+        })
+    }
+}
+
+/// `fmi2SerializedFMUstateSize`
+///
+/// # Safety
+/// See the module docs.
+pub unsafe fn serialized_fmu_state_size<M: Fmi2Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance::<M>(
+            c,
+            "fmi2SerializedFMUstateSize",
+            allowed::ANY_BUT_FATAL,
+            |_| {
+                if state.is_null() || size.is_null() {
+                    return Err(Failure::Error("NULL FMUstate or size pointer".into()));
+                }
+                let d = &*state.cast::<Dynamic<M::State>>();
+                *size = serialize_state(M::description().guid(), d)?.len();
+                Ok(OK)
+            },
+        )
+    }
+}
+
+/// `fmi2SerializeFMUstate`: `size` must be at least what `fmi2SerializedFMUstateSize`
+/// reported; exactly that many bytes are written.
+///
+/// # Safety
+/// See the module docs; `buf` has `size` writable bytes.
+pub unsafe fn serialize_fmu_state<M: Fmi2Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    buf: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance::<M>(c, "fmi2SerializeFMUstate", allowed::ANY_BUT_FATAL, |_| {
+            if state.is_null() || buf.is_null() {
+                return Err(Failure::Error("NULL FMUstate or buffer".into()));
+            }
+            let d = &*state.cast::<Dynamic<M::State>>();
+            let bytes = serialize_state(M::description().guid(), d)?;
+            if bytes.len() > size {
+                return Err(Failure::Error(format!(
+                    "buffer of {size} bytes is too small: {} needed (use fmi2SerializedFMUstateSize)",
+                    bytes.len()
+                )));
+            }
+            ptr::copy_nonoverlapping(bytes.as_ptr(), buf.cast::<u8>(), bytes.len());
+            Ok(OK)
+        })
+    }
+}
+
+/// `fmi2DeSerializeFMUstate`: rejects truncated, foreign, wrong-version or trailing-byte
+/// blobs; reuses `*state` in place if it is non-NULL.
+///
+/// # Safety
+/// See the module docs; `buf` has `size` readable bytes.
+pub unsafe fn deserialize_fmu_state<M: Fmi2Model>(
+    c: fmi2Component,
+    buf: *const fmi2Byte,
+    size: usize,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance::<M>(c, "fmi2DeSerializeFMUstate", allowed::ANY_BUT_FATAL, |_| {
+            if state.is_null() {
+                return Err(Failure::Error("NULL FMUstate pointer".into()));
+            }
+            let Some(bytes) = slice(buf.cast::<u8>(), size) else {
+                return Err(Failure::Error("NULL serializedState with size > 0".into()));
+            };
+            let d: Dynamic<M::State> = deserialize_state(M::description(), bytes)?;
+            let existing = (*state).cast::<Dynamic<M::State>>();
+            if existing.is_null() {
+                *state = Box::into_raw(Box::new(d)).cast();
+            } else {
+                *existing = d;
+            }
+            Ok(OK)
+        })
+    }
+}
+
+/// `fmi2GetDirectionalDerivative`: not supported (`providesDirectionalDerivative="false"`).
+///
+/// # Safety
+/// See the module docs.
+pub unsafe fn get_directional_derivative<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance::<M>(c, "fmi2GetDirectionalDerivative", allowed::GET, |_| {
+            Err(Failure::Error(
+                "not supported (providesDirectionalDerivative=\"false\")".into(),
+            ))
+        })
+    }
+}
+
+/// `fmi2SetRealInputDerivatives`: not supported (`canInterpolateInputs="false"`).
+///
+/// # Safety
+/// See the module docs.
+pub unsafe fn set_real_input_derivatives<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance::<M>(c, "fmi2SetRealInputDerivatives", allowed::SET, |_| {
+            Err(Failure::Error(
+                "not supported (canInterpolateInputs=\"false\")".into(),
+            ))
+        })
+    }
+}
+
+/// `fmi2GetRealOutputDerivatives`: not supported (`maxOutputDerivativeOrder="0"`).
+///
+/// # Safety
+/// See the module docs.
+pub unsafe fn get_real_output_derivatives<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance::<M>(
+            c,
+            "fmi2GetRealOutputDerivatives",
+            allowed::OUTPUT_DERIVATIVES,
+            |_| {
+                Err(Failure::Error(
+                    "not supported (maxOutputDerivativeOrder=\"0\")".into(),
+                ))
+            },
+        )
+    }
+}
+
+/// `fmi2DoStep`
+///
+/// # Safety
+/// See the module docs.
+pub unsafe fn do_step<M: Fmi2Model>(
+    c: fmi2Component,
+    current_communication_point: fmi2Real,
+    communication_step_size: fmi2Real,
+    _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance::<M>(c, "fmi2DoStep", allowed::DO_STEP, |i| {
+            i.do_step(current_communication_point, communication_step_size)
+        })
+    }
+}
+
+/// `fmi2CancelStep`: this FMU never returns `fmi2Pending`, so it is always an illegal call.
+///
+/// # Safety
+/// See the module docs.
+pub unsafe fn cancel_step<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { with_instance::<M>(c, "fmi2CancelStep", allowed::NONE, |_| Ok(OK)) }
+}
+
+macro_rules! status_fn {
+    ($(#[$m:meta])* $fn:ident, $name:literal, $t:ty, $method:ident, $conv:expr) => {
+        $(#[$m])*
+        ///
+        /// # Safety
+        /// See the module docs.
+        pub unsafe fn $fn<M: Fmi2Model>(
+            c: fmi2Component,
+            kind: fmi2StatusKind,
+            value: *mut $t,
+        ) -> fmi2Status {
+            // SAFETY: forwarded contract.
+            unsafe {
+                with_instance::<M>(c, $name, allowed::STATUS, |i| {
+                    if value.is_null() {
+                        return Err(Failure::Error("NULL value pointer".into()));
+                    }
+                    let v = i.$method(kind)?;
+                    *value = $conv(v);
+                    Ok(OK)
+                })
+            }
+        }
+    };
+}
+
+status_fn!(
+    /// `fmi2GetStatus`: `fmi2DoStepStatus` is `fmi2Discard` after a discarded step.
+    get_status, "fmi2GetStatus", fmi2Status, get_status, |v| v);
+status_fn!(
+    /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime`.
+    get_real_status, "fmi2GetRealStatus", fmi2Real, get_real_status, |v| v);
+status_fn!(
+    /// `fmi2GetBooleanStatus`: `fmi2Terminated` (true after a discarded step).
+    get_boolean_status, "fmi2GetBooleanStatus", fmi2Boolean, get_boolean_status,
+    |v: bool| v as fmi2Boolean);
+
+/// `fmi2GetIntegerStatus`: no Integer status kind is defined for this FMU.
+///
+/// # Safety
+/// See the module docs.
+pub unsafe fn get_integer_status<M: Fmi2Model>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    _value: *mut fmi2Integer,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance::<M>(c, "fmi2GetIntegerStatus", allowed::STATUS, |_| {
+            Err(Failure::Error(format!(
+                "status kind {kind} is not supported for fmi2Integer values"
+            )))
+        })
+    }
+}
+
+/// `fmi2GetStringStatus`: `fmi2PendingStatus` never applies (no asynchronous steps).
+///
+/// # Safety
+/// See the module docs.
+pub unsafe fn get_string_status<M: Fmi2Model>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    _value: *mut fmi2String,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance::<M>(c, "fmi2GetStringStatus", allowed::STATUS, |_| {
+            Err(Failure::Error(format!(
+                "status kind {kind} is not supported for fmi2String values (no step is ever pending)"
+            )))
+        })
+    }
+}

@@ -1,0 +1,730 @@
+//! One FMU instance: the FMI 2.0 CS state machine, argument checks, lazy outputs, logging
+//! and FMU state. Everything here is safe Rust; `abi` turns raw C arguments into slices.
+
+use crate::description::{Causality, Kind, ModelDescription, VarType};
+use crate::sys;
+use crate::values::Values;
+use crate::{Fmi2Model, StepError};
+use serde::{Deserialize, Serialize};
+use std::ffi::{CStr, CString};
+use std::path::PathBuf;
+
+pub(crate) const OK: sys::fmi2Status = sys::fmi2Status_fmi2OK;
+pub(crate) const DISCARD: sys::fmi2Status = sys::fmi2Status_fmi2Discard;
+pub(crate) const ERROR: sys::fmi2Status = sys::fmi2Status_fmi2Error;
+pub(crate) const FATAL: sys::fmi2Status = sys::fmi2Status_fmi2Fatal;
+
+/// Indices into the log category list (see `STANDARD_LOG_CATEGORIES`).
+pub(crate) const LOG_EVENTS: usize = 0;
+pub(crate) const LOG_DISCARD: usize = 2;
+pub(crate) const LOG_ERROR: usize = 3;
+pub(crate) const LOG_FATAL: usize = 4;
+pub(crate) const LOG_ALL: usize = 5;
+
+/// The instance name that makes `fmi2DoStep` panic inside the model-call path (test hook
+/// proving that a panic comes back as `fmi2Fatal`).
+pub const PANIC_ON_STEP_INSTANCE_NAME: &str = "__fmi2cs_panic_on_step__";
+
+/// The states of the FMI 2.0 co-simulation state machine (section 4.2.4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum MachineState {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    /// Never entered: this layer never returns `fmi2Pending`.
+    StepCanceled,
+    Terminated,
+    Error,
+    Fatal,
+}
+
+impl MachineState {
+    const fn bit(self) -> u16 {
+        1 << self as u16
+    }
+}
+
+/// Sets of states in which a function may be called.
+pub(crate) mod allowed {
+    use super::MachineState::*;
+    pub const NONE: u16 = 0;
+    pub const ANY_BUT_FATAL: u16 = Instantiated.bit()
+        | InitializationMode.bit()
+        | StepComplete.bit()
+        | StepFailed.bit()
+        | StepCanceled.bit()
+        | Terminated.bit()
+        | Error.bit();
+    pub const INSTANTIATED: u16 = Instantiated.bit();
+    pub const INIT: u16 = InitializationMode.bit();
+    pub const TERMINATE: u16 = StepComplete.bit() | StepFailed.bit();
+    pub const GET: u16 = InitializationMode.bit()
+        | StepComplete.bit()
+        | StepFailed.bit()
+        | StepCanceled.bit()
+        | Terminated.bit()
+        | Error.bit();
+    pub const SET: u16 = Instantiated.bit() | InitializationMode.bit() | StepComplete.bit();
+    pub const DO_STEP: u16 = StepComplete.bit();
+    pub const STATUS: u16 =
+        StepComplete.bit() | StepFailed.bit() | StepCanceled.bit() | Terminated.bit();
+    pub const OUTPUT_DERIVATIVES: u16 =
+        StepComplete.bit() | StepFailed.bit() | StepCanceled.bit() | Terminated.bit() | Error.bit();
+}
+
+/// An error returned by an instance operation; the wrapper prefixes the function name and
+/// logs it.
+pub(crate) enum Failure {
+    Error(String),
+    Discard(String),
+}
+
+pub(crate) type Res = Result<sys::fmi2Status, Failure>;
+
+fn err<T>(msg: String) -> Result<T, Failure> {
+    Err(Failure::Error(msg))
+}
+
+/// The host's logger and environment pointer.
+#[derive(Clone, Copy)]
+pub(crate) struct HostLogger {
+    pub logger: sys::fmi2CallbackLogger,
+    pub env: sys::fmi2ComponentEnvironment,
+}
+
+// SAFETY: `env` is an opaque pointer owned by the host that this layer never dereferences;
+// it is only passed back to the host's logger. FMI 2.0 lets a master call an instance from
+// any thread (one at a time), so moving it with the instance is what the host expects.
+unsafe impl Send for HostLogger {}
+
+impl HostLogger {
+    /// Call the host logger with `"%s"` and `msg` (never with `msg` as the format).
+    pub fn log(&self, instance: &CStr, status: sys::fmi2Status, category: &CStr, msg: &str) {
+        let Some(f) = self.logger else { return };
+        let msg = CString::new(msg.replace('\0', "\\0")).unwrap_or_default();
+        // SAFETY: `f` is the host's fmi2CallbackLogger; every pointer passed is a valid
+        // NUL-terminated string that outlives the call, and the format "%s" consumes exactly
+        // the one `const char*` argument that follows it.
+        unsafe {
+            f(
+                self.env,
+                instance.as_ptr(),
+                status,
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                msg.as_ptr(),
+            )
+        }
+    }
+}
+
+/// Everything that an FMU state snapshot captures.
+#[derive(Clone, Serialize, Deserialize)]
+#[serde(bound(
+    serialize = "S: Serialize",
+    deserialize = "S: serde::de::DeserializeOwned"
+))]
+pub(crate) struct Dynamic<S> {
+    pub machine: MachineState,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    pub time: f64,
+    pub values: Values,
+    pub model: Option<S>,
+    pub outputs_dirty: bool,
+    pub last_successful_time: f64,
+    pub terminated: bool,
+}
+
+impl<S> Dynamic<S> {
+    fn fresh(desc: &ModelDescription) -> Self {
+        Dynamic {
+            machine: MachineState::Instantiated,
+            start_time: 0.0,
+            stop_time: None,
+            time: 0.0,
+            values: desc.start_values(),
+            model: None,
+            outputs_dirty: true,
+            last_successful_time: 0.0,
+            terminated: false,
+        }
+    }
+}
+
+pub(crate) struct Instance<M: Fmi2Model> {
+    pub name: CString,
+    pub host: HostLogger,
+    logging_on_at_instantiation: bool,
+    categories: Vec<CString>,
+    enabled: Vec<bool>,
+    #[allow(dead_code)] // stored for models that will need resources
+    pub resource_location: Option<PathBuf>,
+    panic_on_step: bool,
+    pub d: Dynamic<M::State>,
+    init_state: Option<M::State>,
+    step_scratch: Option<M::State>,
+    string_out: Vec<CString>,
+}
+
+fn within(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * b.abs().max(1.0)
+}
+
+impl<M: Fmi2Model> Instance<M> {
+    pub fn new(
+        name: CString,
+        host: HostLogger,
+        logging_on: bool,
+        resource_location: Option<PathBuf>,
+    ) -> Self {
+        let desc = M::description();
+        let categories: Vec<CString> = desc
+            .log_categories()
+            .iter()
+            .map(|(n, _)| CString::new(n.as_str()).unwrap_or_default())
+            .collect();
+        let panic_on_step = name.as_bytes() == PANIC_ON_STEP_INSTANCE_NAME.as_bytes();
+        Instance {
+            name,
+            host,
+            logging_on_at_instantiation: logging_on,
+            enabled: vec![logging_on; categories.len()],
+            categories,
+            resource_location,
+            panic_on_step,
+            d: Dynamic::fresh(desc),
+            init_state: None,
+            step_scratch: None,
+            string_out: Vec::new(),
+        }
+    }
+
+    pub fn machine(&self) -> MachineState {
+        self.d.machine
+    }
+
+    pub fn state_allowed(&self, mask: u16) -> bool {
+        mask & self.d.machine.bit() != 0
+    }
+
+    /// Always logged (errors, discards, fatals).
+    pub fn log_status(&self, status: sys::fmi2Status, msg: &str) {
+        let cat = match status {
+            DISCARD => LOG_DISCARD,
+            FATAL => LOG_FATAL,
+            _ => LOG_ERROR,
+        };
+        self.host
+            .log(&self.name, status, &self.categories[cat], msg);
+    }
+
+    fn debug_enabled(&self, cat: usize) -> bool {
+        self.enabled[cat] || self.enabled[LOG_ALL]
+    }
+
+    /// A debug message in category `cat`, formatted only if that category is enabled.
+    fn debug(&self, cat: usize, msg: impl FnOnce() -> String) {
+        if self.debug_enabled(cat) {
+            self.host.log(&self.name, OK, &self.categories[cat], &msg());
+        }
+    }
+
+    // ---- logging, setup, mode changes -------------------------------------------------
+
+    pub fn set_debug_logging(&mut self, on: bool, cats: Option<&[&CStr]>) -> Res {
+        match cats {
+            None => self.enabled.iter_mut().for_each(|e| *e = on),
+            Some(cats) => {
+                let mut idx = Vec::with_capacity(cats.len());
+                for c in cats {
+                    match self.categories.iter().position(|k| k.as_c_str() == *c) {
+                        Some(i) => idx.push(i),
+                        None => {
+                            return err(format!(
+                                "unknown log category \"{}\" (known: {})",
+                                c.to_string_lossy(),
+                                M::description()
+                                    .log_categories()
+                                    .iter()
+                                    .map(|(n, _)| n.as_str())
+                                    .collect::<Vec<_>>()
+                                    .join(", ")
+                            ));
+                        }
+                    }
+                }
+                for i in idx {
+                    self.enabled[i] = on;
+                }
+            }
+        }
+        Ok(OK)
+    }
+
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Res {
+        if !start.is_finite() {
+            return err(format!("startTime must be finite, got {start}"));
+        }
+        if let Some(stop) = stop
+            && !(stop.is_finite() && stop > start)
+        {
+            return err(format!(
+                "stopTime must be finite and > startTime = {start}, got {stop}"
+            ));
+        }
+        self.d.start_time = start;
+        self.d.time = start;
+        self.d.last_successful_time = start;
+        self.d.stop_time = stop;
+        Ok(OK)
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Res {
+        self.d.machine = MachineState::InitializationMode;
+        self.d.outputs_dirty = true;
+        self.debug(LOG_EVENTS, || "entered initialization mode".into());
+        Ok(OK)
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Res {
+        let d = &mut self.d;
+        let state = M::initialize(&d.values, d.start_time)
+            .map_err(|m| Failure::Error(format!("initialization failed: {m}")))?;
+        self.step_scratch = Some(state.clone());
+        d.model = Some(state);
+        d.time = d.start_time;
+        d.last_successful_time = d.start_time;
+        d.outputs_dirty = true;
+        d.machine = MachineState::StepComplete;
+        self.init_state = None;
+        self.debug(LOG_EVENTS, || {
+            format!("exited initialization mode at t = {}", self.d.time)
+        });
+        Ok(OK)
+    }
+
+    pub fn terminate(&mut self) -> Res {
+        self.d.machine = MachineState::Terminated;
+        self.debug(LOG_EVENTS, || format!("terminated at t = {}", self.d.time));
+        Ok(OK)
+    }
+
+    pub fn reset(&mut self) -> Res {
+        self.d = Dynamic::fresh(M::description());
+        self.init_state = None;
+        let on = self.logging_on_at_instantiation;
+        self.enabled.iter_mut().for_each(|e| *e = on);
+        self.debug(LOG_EVENTS, || "reset".into());
+        Ok(OK)
+    }
+
+    // ---- lazy outputs ----------------------------------------------------------------
+
+    fn refresh_outputs(&mut self) -> Result<(), Failure> {
+        if !self.d.outputs_dirty {
+            return Ok(());
+        }
+        let d = &mut self.d;
+        if d.machine == MachineState::InitializationMode {
+            let s = M::initialize(&d.values, d.start_time)
+                .map_err(|m| Failure::Error(format!("initialization failed: {m}")))?;
+            M::update_outputs(&s, &mut d.values, d.start_time)
+                .map_err(|m| Failure::Error(format!("computing the outputs failed: {m}")))?;
+            self.init_state = Some(s);
+        } else if let Some(s) = &d.model {
+            M::update_outputs(s, &mut d.values, d.time)
+                .map_err(|m| Failure::Error(format!("computing the outputs failed: {m}")))?;
+        } else {
+            return Ok(());
+        }
+        self.d.outputs_dirty = false;
+        Ok(())
+    }
+
+    /// Checks that every vr is a known `t` variable; returns whether any is an output.
+    fn check_get(&self, t: VarType, vrs: &[u32]) -> Result<bool, Failure> {
+        let desc = M::description();
+        let mut any_output = false;
+        for &vr in vrs {
+            match desc.variable(t, vr) {
+                Some(v) => any_output |= v.causality() == Causality::Output,
+                None => return err(unknown_vr(t, vr)),
+            }
+        }
+        Ok(any_output)
+    }
+
+    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Res {
+        if self.check_get(VarType::Real, vrs)? {
+            self.refresh_outputs()?;
+        }
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            *o = self.d.values.reals[vr as usize];
+        }
+        Ok(OK)
+    }
+
+    pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Res {
+        if self.check_get(VarType::Integer, vrs)? {
+            self.refresh_outputs()?;
+        }
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            *o = self.d.values.integers[vr as usize];
+        }
+        Ok(OK)
+    }
+
+    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [sys::fmi2Boolean]) -> Res {
+        if self.check_get(VarType::Boolean, vrs)? {
+            self.refresh_outputs()?;
+        }
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            *o = self.d.values.booleans[vr as usize] as sys::fmi2Boolean;
+        }
+        Ok(OK)
+    }
+
+    /// Fills the instance's string buffer; the caller writes the pointers out.
+    pub fn get_string(&mut self, vrs: &[u32]) -> Result<&[CString], Failure> {
+        if self.check_get(VarType::String, vrs)? {
+            self.refresh_outputs()?;
+        }
+        self.string_out.clear();
+        for &vr in vrs {
+            let s = &self.d.values.strings[vr as usize];
+            self.string_out
+                .push(CString::new(s.replace('\0', "")).unwrap_or_default());
+        }
+        Ok(&self.string_out)
+    }
+
+    /// The checks common to every set: known vr, settable causality in this state.
+    fn check_settable(&self, t: VarType, vr: u32) -> Result<&'static crate::Variable, Failure> {
+        let Some(v) = M::description().variable(t, vr) else {
+            return err(unknown_vr(t, vr));
+        };
+        match v.causality() {
+            Causality::Output => err(format!(
+                "`{}` (vr {vr}) is an output and cannot be set",
+                v.name()
+            )),
+            Causality::Parameter
+                if !matches!(
+                    self.d.machine,
+                    MachineState::Instantiated | MachineState::InitializationMode
+                ) =>
+            {
+                err(format!(
+                    "`{}` (vr {vr}) is a fixed parameter: it can only be set before fmi2ExitInitializationMode",
+                    v.name()
+                ))
+            }
+            _ => Ok(v),
+        }
+    }
+
+    fn mark_set(&mut self) {
+        self.d.outputs_dirty = true;
+    }
+
+    pub fn set_real(&mut self, vrs: &[u32], x: &[f64]) -> Res {
+        for (&vr, &x) in vrs.iter().zip(x) {
+            let v = self.check_settable(VarType::Real, vr)?;
+            let Kind::Real {
+                min, max, positive, ..
+            } = &v.kind
+            else {
+                unreachable!()
+            };
+            if !x.is_finite() {
+                return err(format!("`{}` (vr {vr}): value {x} is not finite", v.name()));
+            }
+            if min.is_some_and(|m| x < m) || max.is_some_and(|m| x > m) {
+                return err(format!(
+                    "`{}` (vr {vr}): value {x} outside [{}, {}]",
+                    v.name(),
+                    min.unwrap_or(f64::NEG_INFINITY),
+                    max.unwrap_or(f64::INFINITY)
+                ));
+            }
+            if *positive && x <= 0.0 {
+                return err(format!("`{}` (vr {vr}): value {x} must be > 0", v.name()));
+            }
+        }
+        for (&vr, &x) in vrs.iter().zip(x) {
+            self.d.values.reals[vr as usize] = x;
+        }
+        self.mark_set();
+        Ok(OK)
+    }
+
+    pub fn set_integer(&mut self, vrs: &[u32], x: &[i32]) -> Res {
+        for (&vr, &x) in vrs.iter().zip(x) {
+            let v = self.check_settable(VarType::Integer, vr)?;
+            let Kind::Integer { min, max, .. } = &v.kind else {
+                unreachable!()
+            };
+            if min.is_some_and(|m| x < m) || max.is_some_and(|m| x > m) {
+                return err(format!(
+                    "`{}` (vr {vr}): value {x} outside [{}, {}]",
+                    v.name(),
+                    min.unwrap_or(i32::MIN),
+                    max.unwrap_or(i32::MAX)
+                ));
+            }
+        }
+        for (&vr, &x) in vrs.iter().zip(x) {
+            self.d.values.integers[vr as usize] = x;
+        }
+        self.mark_set();
+        Ok(OK)
+    }
+
+    pub fn set_boolean(&mut self, vrs: &[u32], x: &[sys::fmi2Boolean]) -> Res {
+        for &vr in vrs {
+            self.check_settable(VarType::Boolean, vr)?;
+        }
+        for (&vr, &x) in vrs.iter().zip(x) {
+            self.d.values.booleans[vr as usize] = x != 0;
+        }
+        self.mark_set();
+        Ok(OK)
+    }
+
+    /// `x[i]` is `None` for a NULL string pointer.
+    pub fn set_string(&mut self, vrs: &[u32], x: &[Option<&CStr>]) -> Res {
+        for (&vr, s) in vrs.iter().zip(x) {
+            let v = self.check_settable(VarType::String, vr)?;
+            match s {
+                None => return err(format!("`{}` (vr {vr}): NULL string", v.name())),
+                Some(s) if s.to_str().is_err() => {
+                    return err(format!("`{}` (vr {vr}): string is not UTF-8", v.name()));
+                }
+                _ => {}
+            }
+        }
+        for (&vr, s) in vrs.iter().zip(x) {
+            let s = s.and_then(|s| s.to_str().ok()).unwrap_or_default();
+            self.d.values.set_string(vr, s);
+        }
+        self.mark_set();
+        Ok(OK)
+    }
+
+    // ---- stepping ----------------------------------------------------------------------
+
+    pub fn do_step(&mut self, t: f64, h: f64) -> Res {
+        if !(h.is_finite() && h > 0.0) {
+            return err(format!(
+                "communicationStepSize must be finite and > 0, got {h}"
+            ));
+        }
+        if !(t.is_finite() && within(t, self.d.time)) {
+            return err(format!(
+                "currentCommunicationPoint {t} differs from the instance time {}",
+                self.d.time
+            ));
+        }
+        if let Some(stop) = self.d.stop_time
+            && t + h > stop + 1e-9 * stop.abs().max(1.0)
+        {
+            return err(format!("a step from {t} by {h} goes past stopTime {stop}"));
+        }
+        let Some(state) = &self.d.model else {
+            return err("no model state (not initialized)".into());
+        };
+        if self.panic_on_step {
+            panic!("test panic: instance name is {PANIC_ON_STEP_INSTANCE_NAME:?}");
+        }
+        let scratch = match &mut self.step_scratch {
+            Some(s) => {
+                s.clone_from(state);
+                s
+            }
+            none => none.insert(state.clone()),
+        };
+        match M::do_step(scratch, &self.d.values, t, h) {
+            Ok(()) => {
+                let d = &mut self.d;
+                if let Some(m) = &mut d.model {
+                    std::mem::swap(m, scratch);
+                }
+                d.time = t + h;
+                d.last_successful_time = d.time;
+                d.outputs_dirty = true;
+                Ok(OK)
+            }
+            Err(StepError::Discard(m)) => {
+                self.d.machine = MachineState::StepFailed;
+                self.d.terminated = true;
+                Err(Failure::Discard(format!(
+                    "step from t = {t} by h = {h} discarded: {m}"
+                )))
+            }
+            Err(StepError::Error(m)) => {
+                self.d.machine = MachineState::Error;
+                err(format!("step from t = {t} by h = {h} failed: {m}"))
+            }
+        }
+    }
+
+    pub fn get_status(&self, kind: sys::fmi2StatusKind) -> Result<sys::fmi2Status, Failure> {
+        match kind {
+            sys::fmi2StatusKind_fmi2DoStepStatus if self.d.machine == MachineState::StepFailed => {
+                Ok(DISCARD)
+            }
+            sys::fmi2StatusKind_fmi2DoStepStatus => err(
+                "fmi2DoStepStatus: no asynchronous step is pending (this FMU never returns fmi2Pending)".into(),
+            ),
+            _ => err(format!("status kind {kind} is not supported for fmi2Status values")),
+        }
+    }
+
+    pub fn get_real_status(&self, kind: sys::fmi2StatusKind) -> Result<f64, Failure> {
+        match kind {
+            sys::fmi2StatusKind_fmi2LastSuccessfulTime => Ok(self.d.last_successful_time),
+            _ => err(format!(
+                "status kind {kind} is not supported for fmi2Real values"
+            )),
+        }
+    }
+
+    pub fn get_boolean_status(&self, kind: sys::fmi2StatusKind) -> Result<bool, Failure> {
+        match kind {
+            sys::fmi2StatusKind_fmi2Terminated => Ok(self.d.terminated),
+            _ => err(format!(
+                "status kind {kind} is not supported for fmi2Boolean values"
+            )),
+        }
+    }
+
+    // ---- FMU state ---------------------------------------------------------------------
+
+    pub fn snapshot(&self) -> Dynamic<M::State> {
+        self.d.clone()
+    }
+
+    pub fn snapshot_into(&self, s: &mut Dynamic<M::State>) {
+        s.clone_from(&self.d);
+    }
+
+    pub fn restore(&mut self, s: &Dynamic<M::State>) -> Res {
+        if s.values.counts() != self.d.values.counts() {
+            return err("FMU state does not belong to this model (value counts differ)".into());
+        }
+        self.d.clone_from(s);
+        self.init_state = None;
+        self.debug(LOG_EVENTS, || {
+            format!("FMU state restored (t = {})", self.d.time)
+        });
+        Ok(OK)
+    }
+}
+
+fn unknown_vr(t: VarType, vr: u32) -> String {
+    format!(
+        "unknown {} value reference {vr} (value references are per type: a vr of another type is an unknown {} vr)",
+        t.as_str(),
+        t.as_str()
+    )
+}
+
+// ---- serialized FMU state ---------------------------------------------------------------
+
+/// Magic bytes at the start of a serialized FMU state.
+pub const STATE_MAGIC: &[u8; 8] = b"FMI2CSst";
+/// Version of the serialized FMU state format.
+pub const STATE_FORMAT_VERSION: u32 = 1;
+
+/// `magic | version u32 LE | guid len u32 LE | guid | payload len u64 LE | postcard payload`
+pub(crate) fn serialize_state<S: Serialize>(
+    guid: &str,
+    d: &Dynamic<S>,
+) -> Result<Vec<u8>, Failure> {
+    let payload = postcard::to_stdvec(d)
+        .map_err(|e| Failure::Error(format!("serializing the FMU state failed: {e}")))?;
+    let mut out = Vec::with_capacity(8 + 4 + 4 + guid.len() + 8 + payload.len());
+    out.extend_from_slice(STATE_MAGIC);
+    out.extend_from_slice(&STATE_FORMAT_VERSION.to_le_bytes());
+    out.extend_from_slice(&(guid.len() as u32).to_le_bytes());
+    out.extend_from_slice(guid.as_bytes());
+    out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    out.extend_from_slice(&payload);
+    Ok(out)
+}
+
+pub(crate) fn deserialize_state<S: serde::de::DeserializeOwned>(
+    desc: &ModelDescription,
+    blob: &[u8],
+) -> Result<Dynamic<S>, Failure> {
+    fn take<'a>(b: &mut &'a [u8], n: usize, what: &str) -> Result<&'a [u8], Failure> {
+        if b.len() < n {
+            return err(format!("serialized FMU state truncated (in {what})"));
+        }
+        let (h, t) = b.split_at(n);
+        *b = t;
+        Ok(h)
+    }
+    let mut b = blob;
+    if take(&mut b, 8, "magic")? != STATE_MAGIC {
+        return err("not a serialized FMU state of an fmi2-cs FMU (wrong magic bytes)".into());
+    }
+    let version = u32::from_le_bytes(take(&mut b, 4, "version")?.try_into().unwrap_or_default());
+    if version != STATE_FORMAT_VERSION {
+        return err(format!(
+            "serialized FMU state format version {version} is not supported (expected {STATE_FORMAT_VERSION})"
+        ));
+    }
+    let glen = u32::from_le_bytes(
+        take(&mut b, 4, "GUID length")?
+            .try_into()
+            .unwrap_or_default(),
+    );
+    let guid = take(&mut b, glen as usize, "GUID")?;
+    if guid != desc.guid().as_bytes() {
+        return err(format!(
+            "serialized FMU state belongs to another FMU (GUID {} instead of {})",
+            String::from_utf8_lossy(guid),
+            desc.guid()
+        ));
+    }
+    let plen = u64::from_le_bytes(
+        take(&mut b, 8, "payload length")?
+            .try_into()
+            .unwrap_or_default(),
+    );
+    let plen = usize::try_from(plen).unwrap_or(usize::MAX);
+    let payload = take(&mut b, plen, "payload")?;
+    if !b.is_empty() {
+        return err(format!(
+            "{} trailing bytes after the serialized FMU state",
+            b.len()
+        ));
+    }
+    let (d, rest): (Dynamic<S>, _) = postcard::take_from_bytes(payload)
+        .map_err(|e| Failure::Error(format!("corrupt serialized FMU state payload: {e}")))?;
+    if !rest.is_empty() {
+        return err(format!(
+            "{} trailing bytes inside the FMU state payload",
+            rest.len()
+        ));
+    }
+    let expect = [
+        desc.count(VarType::Real),
+        desc.count(VarType::Integer),
+        desc.count(VarType::Boolean),
+        desc.count(VarType::String),
+    ];
+    if d.values.counts() != expect {
+        return err(format!(
+            "serialized FMU state has value counts {:?}, this model has {expect:?}",
+            d.values.counts()
+        ));
+    }
+    if d.machine == MachineState::Fatal {
+        return err("serialized FMU state is in the fatal state".into());
+    }
+    Ok(d)
+}

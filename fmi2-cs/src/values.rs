@@ -1,0 +1,113 @@
+//! Per-instance storage of every variable's current value.
+
+use serde::{Deserialize, Serialize};
+
+/// The current value of every variable of an instance, indexed by value reference.
+///
+/// Value references are dense per type, starting at 0 (the description builder checks this),
+/// so every accessor is an O(1) index. Accessors panic on an out-of-range value reference:
+/// that is a bug in the model's code (the C-ABI layer checks host-supplied references before
+/// it gets here), and the panic is turned into `fmi2Fatal` by the layer.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Values {
+    pub(crate) reals: Vec<f64>,
+    pub(crate) integers: Vec<i32>,
+    pub(crate) booleans: Vec<bool>,
+    pub(crate) strings: Vec<String>,
+}
+
+impl Values {
+    /// Value of Real variable `vr`.
+    #[inline]
+    pub fn real(&self, vr: u32) -> f64 {
+        self.reals[vr as usize]
+    }
+    /// Set Real variable `vr`.
+    #[inline]
+    pub fn set_real(&mut self, vr: u32, x: f64) {
+        self.reals[vr as usize] = x;
+    }
+    /// The `N` Real variables `first_vr .. first_vr + N`.
+    #[inline]
+    pub fn reals<const N: usize>(&self, first_vr: u32) -> [f64; N] {
+        let i = first_vr as usize;
+        let mut out = [0.0; N];
+        out.copy_from_slice(&self.reals[i..i + N]);
+        out
+    }
+    /// Set the `N` Real variables `first_vr .. first_vr + N`.
+    #[inline]
+    pub fn set_reals<const N: usize>(&mut self, first_vr: u32, x: &[f64; N]) {
+        let i = first_vr as usize;
+        self.reals[i..i + N].copy_from_slice(x);
+    }
+    /// Value of Integer variable `vr`.
+    #[inline]
+    pub fn integer(&self, vr: u32) -> i32 {
+        self.integers[vr as usize]
+    }
+    /// Set Integer variable `vr`.
+    #[inline]
+    pub fn set_integer(&mut self, vr: u32, x: i32) {
+        self.integers[vr as usize] = x;
+    }
+    /// The `N` Integer variables `first_vr .. first_vr + N`.
+    #[inline]
+    pub fn integers<const N: usize>(&self, first_vr: u32) -> [i32; N] {
+        let i = first_vr as usize;
+        let mut out = [0; N];
+        out.copy_from_slice(&self.integers[i..i + N]);
+        out
+    }
+    /// Set the `N` Integer variables `first_vr .. first_vr + N`.
+    #[inline]
+    pub fn set_integers<const N: usize>(&mut self, first_vr: u32, x: &[i32; N]) {
+        let i = first_vr as usize;
+        self.integers[i..i + N].copy_from_slice(x);
+    }
+    /// Value of Boolean variable `vr`.
+    #[inline]
+    pub fn boolean(&self, vr: u32) -> bool {
+        self.booleans[vr as usize]
+    }
+    /// Set Boolean variable `vr`.
+    #[inline]
+    pub fn set_boolean(&mut self, vr: u32, x: bool) {
+        self.booleans[vr as usize] = x;
+    }
+    /// The `N` Boolean variables `first_vr .. first_vr + N`.
+    #[inline]
+    pub fn booleans<const N: usize>(&self, first_vr: u32) -> [bool; N] {
+        let i = first_vr as usize;
+        let mut out = [false; N];
+        out.copy_from_slice(&self.booleans[i..i + N]);
+        out
+    }
+    /// Set the `N` Boolean variables `first_vr .. first_vr + N`.
+    #[inline]
+    pub fn set_booleans<const N: usize>(&mut self, first_vr: u32, x: &[bool; N]) {
+        let i = first_vr as usize;
+        self.booleans[i..i + N].copy_from_slice(x);
+    }
+    /// Value of String variable `vr`.
+    #[inline]
+    pub fn string(&self, vr: u32) -> &str {
+        &self.strings[vr as usize]
+    }
+    /// Set String variable `vr` (reuses the existing buffer when it is large enough).
+    #[inline]
+    pub fn set_string(&mut self, vr: u32, x: &str) {
+        let s = &mut self.strings[vr as usize];
+        s.clear();
+        s.push_str(x);
+    }
+    /// Number of Real, Integer, Boolean and String variables.
+    pub fn counts(&self) -> [usize; 4] {
+        [
+            self.reals.len(),
+            self.integers.len(),
+            self.booleans.len(),
+            self.strings.len(),
+        ]
+    }
+}
