@@ -6,7 +6,8 @@ protocol" (Gauss-Seidel, controller first):
     2. set them on the controller; get controller tau = tau_k, e, s, eta_d
     3. set tau_k on the plant; plant.doStep(t_k, h)
     4. controller.doStep(t_k, h)
-  the values of 1-2 are recorded at t_k.
+  the values of 1-2 are recorded at t_k; after the last step, steps 1-2 are done once more at
+  t_N = N h and recorded (read, not stepped from): N + 1 samples t_0..t_N, like uuv::sim.
 
 Set-up per FMU: instantiate, setupExperiment(0, t_end), enterInitializationMode, set the
 parameters, exitInitializationMode.
@@ -148,9 +149,9 @@ def run_closed_loop(plant_fmu, controller_fmu, mode: int, t_end: float = 100.0, 
     p_arr = np.ctypeslib.as_array(p_buf)
     c_arr = np.ctypeslib.as_array(c_buf)
 
-    t = np.arange(n_steps, dtype=float) * h
-    rec_p = np.empty((n_steps, 4 * n))
-    rec_c = np.empty((n_steps, 4 * n))
+    t = np.arange(n_steps + 1, dtype=float) * h
+    rec_p = np.empty((n_steps + 1, 4 * n))
+    rec_c = np.empty((n_steps + 1, 4 * n))
 
     plant = open_slave(plant_fmu, "plant")
     ctrl = open_slave(controller_fmu, "controller")
@@ -179,6 +180,12 @@ def run_closed_loop(plant_fmu, controller_fmu, mode: int, t_end: float = 100.0, 
             rec_c[k] = c_arr
             if progress is not None and (k + 1) % every == 0:
                 progress((k + 1) * h, _time.perf_counter() - wall0)
+        # the sample at t_N: steps 1-2 only
+        p_get(pc, p_out_vr, n_pout, p_buf)
+        c_set(cc, c_in_vr, n_cin, p_buf)
+        c_get(cc, c_out_vr, n_cout, c_buf)
+        rec_p[n_steps] = p_arr
+        rec_c[n_steps] = c_arr
         wall = _time.perf_counter() - wall0
         plant.terminate()
         ctrl.terminate()

@@ -8,7 +8,7 @@ import numpy as np
 
 from . import AXES, N_AXES
 
-CSV_BLOCKS = ("eta_d", "eta", "e", "tau", "s")
+CSV_BLOCKS = ("eta_d", "eta", "e", "tau", "s", "nu")
 UNITS = ("m", "m", "m", "rad", "rad")
 TAU_UNITS = ("N", "N", "N", "N m", "N m")
 
@@ -18,7 +18,8 @@ def csv_header() -> list[str]:
 
 
 def write_csv(path, r) -> Path:
-    """Columns t, eta_d_i, eta_i, e_i, tau_i, s_i (i = 1..5); full double precision."""
+    """Columns t, eta_d_i, eta_i, e_i, tau_i, s_i, nu_i (i = 1..5), as uuv::sim::SimResult::to_csv;
+    full double precision."""
     path = Path(path)
     data = np.column_stack([r.t] + [getattr(r, b) for b in CSV_BLOCKS])
     np.savetxt(path, data, delimiter=",", header=",".join(csv_header()), comments="", fmt="%.17g")

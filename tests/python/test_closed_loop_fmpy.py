@@ -5,8 +5,9 @@ Rust library's closed loop.
 Contract with the Rust side (not yet there when this was written):
   cargo run --release -p uuv --example paper -- --csv <dir>
 writes <dir>/ftdsmc.csv and <dir>/pd.csv with a header line and the columns
-  t, eta_d_i, eta_i, e_i, tau_i, s_i   (i = 1..5, any order, full precision)
-one row per t_k = k h, k = 0..N-1, recording the values of protocol steps 1-2 at t_k, exactly
+  t, eta_d_i, eta_i, e_i, tau_i, s_i[, nu_i]   (i = 1..5, any order, full precision)
+one row per t_k = k h, k = 0..N (the last one read, not stepped from: uuv::sim::simulate),
+recording the values of protocol steps 1-2 at t_k, exactly
 as results/ftdsmc.csv from scripts/run_demo.py. Equality: |fmu - rust| <= 1e-9 (1 + |rust|)
 for every column, every row.
 """
@@ -25,8 +26,8 @@ TOL_EQ = 1e-9
 def test_time_grid_and_error_definition(ftdsmc_run):
     r = ftdsmc_run
     n = int(round(T_END / H))
-    assert len(r.t) == n
-    assert np.array_equal(r.t, np.arange(n) * H)          # t_k = k h, not accumulated
+    assert len(r.t) == n + 1                               # t_0 .. t_N, like uuv::sim
+    assert np.array_equal(r.t, np.arange(n + 1) * H)      # t_k = k h, not accumulated
     assert np.allclose(r.e, r.eta - r.eta_d, atol=1e-12, rtol=0)
     # eta(0) = 0 and the paper reference at t = 0: e(0) = [0, -1, -1, 0.2, -0.2]
     assert np.allclose(r.e[0], [0.0, -1.0, -1.0, 0.2, -0.2], atol=1e-12)
@@ -89,6 +90,8 @@ def test_equals_rust_library(name, rust_csv, request):
     assert len(rust["t"]) == len(r.t), (len(rust["t"]), len(r.t))
     assert np.allclose(rust["t"], r.t, rtol=0, atol=1e-12)
     for block in results.CSV_BLOCKS:
+        if block == "nu" and block not in rust:
+            continue
         assert block in rust, f"{path}: no columns {block}_1..5"
         d = np.abs(getattr(r, block) - rust[block])
         bound = TOL_EQ * (1.0 + np.abs(rust[block]))
