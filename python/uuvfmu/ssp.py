@@ -47,9 +47,10 @@ NS = {
     "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations",
 }
 
-# Outputs declared (connected or only recorded); inputs declared only when connected.
-PLANT_OUTPUTS = ("eta", "nu", "eta_dot", "eta_ddot", "tau_d")
-CONTROLLER_OUTPUTS = ("tau", "e", "s", "eta_d")
+# Outputs declared: the connected ones plus a few recorded by fmpy.ssp (each declared connector
+# costs fmpy.ssp one fmi2GetReal per step); inputs declared only when connected.
+PLANT_OUTPUTS = ("eta", "eta_dot", "eta_ddot", "nu")
+CONTROLLER_OUTPUTS = ("tau", "e", "eta_d")
 
 
 def _ssv_value(var, value) -> str:
