@@ -111,14 +111,21 @@ def _split_params(params):
 
 def run_closed_loop(plant_fmu, controller_fmu, mode: int, t_end: float = 100.0, h: float = 1e-3,
                     params: dict | None = None, progress=None, progress_every: float = 10.0,
-                    scenario: bool = True) -> Result:
+                    scenario: bool = True, coupling: str = "gauss-seidel") -> Result:
     """Run the closed loop plant+controller with fmpy's FMU2Slave.
 
     mode: controller `mode` (1 FTDSMC, 2 PD). params: extra parameter values (names as in the
     model descriptions; vectors may be given by base name, e.g. {'plant': {'eta_0': [...]}}).
     scenario: start from the paper scenario's explicit values (uuvfmu.scenario.PAPER).
     progress(t, wall_seconds): called every `progress_every` seconds of simulated time.
+    coupling: "gauss-seidel" (default: the protocol of docs/ARCHITECTURE.md) or "jacobi", a
+    diagnostic that reproduces libcosim's / fmpy.ssp's exchange: the plant gets the tau the
+    controller computed from the plant outputs of t_{k-1} (controller outputs read before its
+    inputs are updated to t_k).
     """
+    if coupling not in ("gauss-seidel", "jacobi"):
+        raise ValueError(coupling)
+    jacobi = coupling == "jacobi"
     from . import scenario as sc
 
     plant_fmu, controller_fmu = str(plant_fmu), str(controller_fmu)
@@ -171,8 +178,12 @@ def run_closed_loop(plant_fmu, controller_fmu, mode: int, t_end: float = 100.0, 
         for k in range(n_steps):
             tk = k * h
             p_get(pc, p_out_vr, n_pout, p_buf)          # 1. plant outputs at t_k
-            c_set(cc, c_in_vr, n_cin, p_buf)            # 2. controller inputs (first 15 entries)
-            c_get(cc, c_out_vr, n_cout, c_buf)          #    controller outputs tau_k, e, s, eta_d
+            if jacobi and k > 0:                        #    (diagnostic: outputs of old inputs)
+                c_get(cc, c_out_vr, n_cout, c_buf)
+                c_set(cc, c_in_vr, n_cin, p_buf)
+            else:
+                c_set(cc, c_in_vr, n_cin, p_buf)        # 2. controller inputs (first 15 entries)
+                c_get(cc, c_out_vr, n_cout, c_buf)      #    controller outputs tau_k, e, s, eta_d
             p_set(pc, p_tau_vr, n, c_buf)               # 3. tau_k (first 5 entries) on the plant
             p_step(pc, tk, h, fmi2True)                 #    plant t_k -> t_k + h
             c_step(cc, tk, h, fmi2True)                 # 4. controller t_k -> t_k + h

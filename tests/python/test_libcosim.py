@@ -55,3 +55,18 @@ def test_difference_to_fmpy_master_reported(cosim, ftdsmc_run):
     d, n = results.max_abs_diff(ftdsmc_run, H, cosim.t, cosim.vector("plant", "eta"))
     print(f"libcosim vs fmpy master: max |d eta| = {d} over {n} samples (one-step-delay coupling)")
     assert n == len(cosim.t) and np.all(np.isfinite(d))
+
+
+def test_libcosim_is_the_one_step_delay_jacobi_exchange(cosim, plant_fmu, controller_fmu):
+    """The coupling claim itself: libcosim equals our master run with coupling="jacobi" (plant
+    gets the controller output computed from the plant outputs of t_{k-1}) to round-off.
+    20 s are enough and keep the session to one full fmpy run per controller."""
+    from uuvfmu.master import run_closed_loop
+    t_cmp = 20.0
+    with timed(f"fmpy master, FTDSMC, jacobi coupling, {t_cmp:g} s"):
+        j = run_closed_loop(plant_fmu, controller_fmu, 1, t_end=t_cmp, h=H, coupling="jacobi")
+    m = cosim.t <= t_cmp + 0.25 * H
+    d, n = results.max_abs_diff(j, H, cosim.t[m], cosim.vector("plant", "eta")[m])
+    print("libcosim vs jacobi master: max |d eta|", d)
+    assert n == int(round(t_cmp / H))
+    assert np.all(d <= 1e-9), d
