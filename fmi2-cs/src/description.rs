@@ -13,7 +13,7 @@ pub enum Causality {
     /// `fmi2ExitInitializationMode`.
     Parameter,
     /// `causality="input" variability="continuous"` (discrete for Integer/Boolean/String),
-    /// with a start value; settable in instantiated, initialization and step-complete states.
+    /// with a start value and no `initial` (not allowed for inputs); settable in instantiated, initialization and step-complete states.
     Input,
     /// `causality="output" variability="continuous" initial="calculated"`: never settable.
     Output,
@@ -1142,8 +1142,9 @@ mod xml {
         pub causality: &'static str,
         #[serde(rename = "@variability")]
         pub variability: &'static str,
-        #[serde(rename = "@initial")]
-        pub initial: &'static str,
+        /// Not allowed for inputs (FMI 2.0 section 2.2.7).
+        #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
+        pub initial: Option<&'static str>,
         #[serde(rename = "Real", skip_serializing_if = "Option::is_none")]
         pub real: Option<RealXml>,
         #[serde(rename = "Integer", skip_serializing_if = "Option::is_none")]
@@ -1186,11 +1187,11 @@ mod xml {
         pub fn from_var(v: &Variable) -> Self {
             let real_like = matches!(v.kind, Kind::Real { .. });
             let (variability, initial) = match v.causality {
-                Causality::Parameter => ("fixed", "exact"),
-                Causality::Input => (if real_like { "continuous" } else { "discrete" }, "exact"),
+                Causality::Parameter => ("fixed", Some("exact")),
+                Causality::Input => (if real_like { "continuous" } else { "discrete" }, None),
                 Causality::Output => (
                     if real_like { "continuous" } else { "discrete" },
-                    "calculated",
+                    Some("calculated"),
                 ),
             };
             let start = v.start_string();

@@ -11,8 +11,16 @@ use support::*;
 fn types_platform_and_version() {
     // SAFETY: no arguments; static strings.
     unsafe {
-        assert_eq!(std::ffi::CStr::from_ptr(fmi2GetTypesPlatform()).to_str().unwrap(), "default");
-        assert_eq!(std::ffi::CStr::from_ptr(fmi2GetVersion()).to_str().unwrap(), "2.0");
+        assert_eq!(
+            std::ffi::CStr::from_ptr(fmi2GetTypesPlatform())
+                .to_str()
+                .unwrap(),
+            "default"
+        );
+        assert_eq!(
+            std::ffi::CStr::from_ptr(fmi2GetVersion()).to_str().unwrap(),
+            "2.0"
+        );
     }
 }
 
@@ -39,11 +47,32 @@ fn instantiate_rejections() {
     assert!(instantiate_raw(Some("a"), cs, None, None, Some(&cb), false).is_null());
     assert!(log.contains("GUID is NULL"));
     // Model Exchange
-    assert!(instantiate_raw(Some("a"), fmi2Type_fmi2ModelExchange, Some(&g), None, Some(&cb), false).is_null());
+    assert!(
+        instantiate_raw(
+            Some("a"),
+            fmi2Type_fmi2ModelExchange,
+            Some(&g),
+            None,
+            Some(&cb),
+            false
+        )
+        .is_null()
+    );
     assert!(log.contains("Co-Simulation only"));
-    assert!(log.take().iter().all(|m| m.status == ERROR && m.category == "logStatusError"));
+    assert!(
+        log.take()
+            .iter()
+            .all(|m| m.status == ERROR && m.category == "logStatusError")
+    );
     // resource location forms never crash
-    for r in [None, Some("file:/x"), Some("file:///x/"), Some("file://localhost/x%20y"), Some("garbage"), Some("")] {
+    for r in [
+        None,
+        Some("file:/x"),
+        Some("file:///x/"),
+        Some("file://localhost/x%20y"),
+        Some("garbage"),
+        Some(""),
+    ] {
         let c = instantiate_raw(Some("a"), cs, Some(&g), r, Some(&cb), false);
         assert!(!c.is_null());
         // SAFETY: live component, freed once.
@@ -69,10 +98,19 @@ fn null_component() {
     // SAFETY: NULL component is explicitly handled.
     unsafe {
         assert_eq!(fmi2DoStep(ptr::null_mut(), 0.0, 0.1, 0), ERROR);
-        assert_eq!(fmi2GetReal(ptr::null_mut(), vr.as_ptr(), 1, x.as_mut_ptr()), ERROR);
-        assert_eq!(fmi2SetReal(ptr::null_mut(), vr.as_ptr(), 1, x.as_ptr()), ERROR);
+        assert_eq!(
+            fmi2GetReal(ptr::null_mut(), vr.as_ptr(), 1, x.as_mut_ptr()),
+            ERROR
+        );
+        assert_eq!(
+            fmi2SetReal(ptr::null_mut(), vr.as_ptr(), 1, x.as_ptr()),
+            ERROR
+        );
         assert_eq!(fmi2Reset(ptr::null_mut()), ERROR);
-        assert_eq!(fmi2SetDebugLogging(ptr::null_mut(), 1, 0, ptr::null()), ERROR);
+        assert_eq!(
+            fmi2SetDebugLogging(ptr::null_mut(), 1, 0, ptr::null()),
+            ERROR
+        );
     }
 }
 
@@ -80,7 +118,10 @@ fn null_component() {
 fn illegal_call_sequences_change_nothing() {
     let f = Fmu::new("seq");
     assert_eq!(f.step(0.0, 0.1), ERROR);
-    assert!(f.log.contains("fmi2DoStep: illegal call sequence (state Instantiated)"));
+    assert!(
+        f.log
+            .contains("fmi2DoStep: illegal call sequence (state Instantiated)")
+    );
     assert_eq!(f.exit_init(), ERROR);
     assert_eq!(f.get_real(&[Y]).0, ERROR);
     assert_eq!(f.terminate(), ERROR);
@@ -92,7 +133,10 @@ fn illegal_call_sequences_change_nothing() {
     assert_eq!(f.exit_init(), OK);
     // SAFETY: live component.
     assert_eq!(unsafe { fmi2CancelStep(f.c) }, ERROR);
-    assert!(f.log.contains("fmi2CancelStep: illegal call sequence (state StepComplete)"));
+    assert!(
+        f.log
+            .contains("fmi2CancelStep: illegal call sequence (state StepComplete)")
+    );
     assert_eq!(f.step(0.0, 0.5), OK);
     assert_eq!(f.terminate(), OK);
     assert_eq!(f.step(0.5, 0.1), ERROR);
@@ -111,7 +155,12 @@ fn argument_checks_are_all_or_nothing() {
     // unknown vr, with vr of another type
     let (s, _) = f.get_real(&[U, 99]);
     assert_eq!(s, ERROR);
-    assert!(f.last_error().contains("fmi2GetReal: unknown Real value reference 99"), "{}", f.last_error());
+    assert!(
+        f.last_error()
+            .contains("fmi2GetReal: unknown Real value reference 99"),
+        "{}",
+        f.last_error()
+    );
     assert_eq!(f.get_integer(&[1]).0, ERROR);
     assert!(f.last_error().contains("unknown Integer value reference 1"));
     // NULL arrays with nvr > 0; nvr = 0 with NULL is fine
@@ -124,12 +173,24 @@ fn argument_checks_are_all_or_nothing() {
     }
     // a good value followed by a bad one: nothing is written
     assert_eq!(f.set_real(&[U, T], &[3.0, 0.0]), ERROR);
-    assert!(f.last_error().contains("`T` (vr 2): value 0 must be > 0"), "{}", f.last_error());
+    assert!(
+        f.last_error().contains("`T` (vr 2): value 0 must be > 0"),
+        "{}",
+        f.last_error()
+    );
     assert_eq!(f.real(U), 0.0);
     assert_eq!(f.set_real(&[U, K], &[3.0, 11.0]), ERROR);
-    assert!(f.last_error().contains("`k` (vr 3): value 11 outside [0, 10]"), "{}", f.last_error());
+    assert!(
+        f.last_error()
+            .contains("`k` (vr 3): value 11 outside [0, 10]"),
+        "{}",
+        f.last_error()
+    );
     assert_eq!(f.set_real(&[U], &[f64::NAN]), ERROR);
-    assert!(f.last_error().contains("`u` (vr 0): value NaN is not finite"));
+    assert!(
+        f.last_error()
+            .contains("`u` (vr 0): value NaN is not finite")
+    );
     assert_eq!(f.set_real(&[X0], &[f64::INFINITY]), ERROR);
     assert_eq!(f.set_real(&[Y], &[1.0]), ERROR);
     assert!(f.last_error().contains("`y` (vr 1) is an output"));
@@ -137,7 +198,10 @@ fn argument_checks_are_all_or_nothing() {
     assert_eq!(f.real(K), 0.5);
     // integers
     assert_eq!(f.set_integer(&[SUBSTEPS], &[4]), ERROR);
-    assert!(f.last_error().contains("`substeps` (vr 0): value 4 outside [1, 3]"));
+    assert!(
+        f.last_error()
+            .contains("`substeps` (vr 0): value 4 outside [1, 3]")
+    );
     assert_eq!(f.set_integer(&[SUBSTEPS], &[0]), ERROR);
     assert_eq!(f.set_integer(&[SUBSTEPS], &[3]), OK);
     assert_eq!(f.get_integer(&[SUBSTEPS]), (OK, vec![3]));
@@ -150,26 +214,46 @@ fn argument_checks_are_all_or_nothing() {
     // strings
     assert_eq!(f.get_string(&[LABEL]), (OK, vec!["toy".to_string()]));
     assert_eq!(f.set_string(&[LABEL], &["a % label %s"]), OK);
-    assert_eq!(f.get_string(&[LABEL, LABEL]), (OK, vec!["a % label %s".to_string(); 2]));
+    assert_eq!(
+        f.get_string(&[LABEL, LABEL]),
+        (OK, vec!["a % label %s".to_string(); 2])
+    );
     // SAFETY: live component; a NULL string element is rejected.
     unsafe {
-        assert_eq!(fmi2SetString(f.c, [LABEL].as_ptr(), 1, [ptr::null()].as_ptr()), ERROR);
+        assert_eq!(
+            fmi2SetString(f.c, [LABEL].as_ptr(), 1, [ptr::null()].as_ptr()),
+            ERROR
+        );
     }
     // setup experiment checks (new instance: setup is only allowed when instantiated)
     let g = Fmu::new("setup");
     assert_eq!(g.setup(f64::NAN, None), ERROR);
     assert_eq!(g.setup(1.0, Some(1.0)), ERROR);
-    assert!(g.last_error().contains("stopTime must be finite and > startTime"));
+    assert!(
+        g.last_error()
+            .contains("stopTime must be finite and > startTime")
+    );
     assert_eq!(g.setup(1.0, Some(2.0)), OK);
     // unsupported functions
     // SAFETY: live component; these functions reject without touching the arrays.
     unsafe {
         assert_eq!(
-            fmi2GetDirectionalDerivative(f.c, ptr::null(), 0, ptr::null(), 0, ptr::null(), ptr::null_mut()),
+            fmi2GetDirectionalDerivative(
+                f.c,
+                ptr::null(),
+                0,
+                ptr::null(),
+                0,
+                ptr::null(),
+                ptr::null_mut()
+            ),
             ERROR
         );
         assert!(f.last_error().contains("providesDirectionalDerivative"));
-        assert_eq!(fmi2SetRealInputDerivatives(f.c, ptr::null(), 0, ptr::null(), ptr::null()), ERROR);
+        assert_eq!(
+            fmi2SetRealInputDerivatives(f.c, ptr::null(), 0, ptr::null(), ptr::null()),
+            ERROR
+        );
     }
 }
 
@@ -177,7 +261,11 @@ fn argument_checks_are_all_or_nothing() {
 fn parameters_fixed_after_initialization() {
     let f = Fmu::initialized("fixed");
     assert_eq!(f.set_real(&[T], &[2.0]), ERROR);
-    assert!(f.last_error().contains("`T` (vr 2) is a fixed parameter"), "{}", f.last_error());
+    assert!(
+        f.last_error().contains("`T` (vr 2) is a fixed parameter"),
+        "{}",
+        f.last_error()
+    );
     assert_eq!(f.set_integer(&[SUBSTEPS], &[2]), ERROR);
     assert_eq!(f.set_real(&[U], &[2.0]), OK);
     assert_eq!(f.real(T), 1.0);
@@ -197,7 +285,10 @@ fn lazy_outputs_in_initialization_mode() {
     // a cross-variable failure in initialize: error, still in initialization mode
     assert_eq!(f.set_real(&[X0], &[5000.0]), OK);
     assert_eq!(f.get_real(&[Y]).0, ERROR);
-    assert!(f.last_error().contains("initialization failed: |x0| = 5000 exceeds xmax"));
+    assert!(
+        f.last_error()
+            .contains("initialization failed: |x0| = 5000 exceeds xmax")
+    );
     assert_eq!(f.exit_init(), ERROR);
     assert_eq!(f.set_real(&[X0], &[1.0]), OK);
     assert_eq!(f.exit_init(), OK);
@@ -236,7 +327,10 @@ fn stepping_and_time_checks() {
     assert!((x - expect).abs() < 1e-12, "{x} vs {expect}");
     let mut lst = 0.0;
     // SAFETY: live component.
-    assert_eq!(unsafe { fmi2GetRealStatus(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut lst) }, OK);
+    assert_eq!(
+        unsafe { fmi2GetRealStatus(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut lst) },
+        OK
+    );
     assert!((lst - 2.0).abs() < 1e-12);
 }
 
@@ -251,24 +345,48 @@ fn discard_and_error_paths() {
     let good = f.get_real(&[X, Y]).1;
     assert_eq!(f.step(0.001, 1.0), DISCARD);
     let m = f.log.take().into_iter().last().unwrap();
-    assert_eq!((m.status, m.category.as_str()), (DISCARD, "logStatusDiscard"));
-    assert!(m.text.contains("fmi2DoStep: step from t = 0.001 by h = 1 discarded"));
+    assert_eq!(
+        (m.status, m.category.as_str()),
+        (DISCARD, "logStatusDiscard")
+    );
+    assert!(
+        m.text
+            .contains("fmi2DoStep: step from t = 0.001 by h = 1 discarded")
+    );
     // outputs stay at their last good values; status functions answer
     assert_eq!(f.get_real(&[X, Y]).1, good);
     let (mut st, mut term, mut lst) = (OK, 0, -1.0);
     // SAFETY: live component, valid out pointers.
     unsafe {
-        assert_eq!(fmi2GetStatus(f.c, fmi2StatusKind_fmi2DoStepStatus, &mut st), OK);
+        assert_eq!(
+            fmi2GetStatus(f.c, fmi2StatusKind_fmi2DoStepStatus, &mut st),
+            OK
+        );
         assert_eq!(st, DISCARD);
-        assert_eq!(fmi2GetBooleanStatus(f.c, fmi2StatusKind_fmi2Terminated, &mut term), OK);
+        assert_eq!(
+            fmi2GetBooleanStatus(f.c, fmi2StatusKind_fmi2Terminated, &mut term),
+            OK
+        );
         assert_eq!(term, 1);
-        assert_eq!(fmi2GetRealStatus(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut lst), OK);
+        assert_eq!(
+            fmi2GetRealStatus(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut lst),
+            OK
+        );
         assert_eq!(lst, 0.001);
-        assert_eq!(fmi2GetStatus(f.c, fmi2StatusKind_fmi2PendingStatus, &mut st), ERROR);
+        assert_eq!(
+            fmi2GetStatus(f.c, fmi2StatusKind_fmi2PendingStatus, &mut st),
+            ERROR
+        );
         let mut i = 0;
-        assert_eq!(fmi2GetIntegerStatus(f.c, fmi2StatusKind_fmi2DoStepStatus, &mut i), ERROR);
+        assert_eq!(
+            fmi2GetIntegerStatus(f.c, fmi2StatusKind_fmi2DoStepStatus, &mut i),
+            ERROR
+        );
         let mut s = ptr::null();
-        assert_eq!(fmi2GetStringStatus(f.c, fmi2StatusKind_fmi2PendingStatus, &mut s), ERROR);
+        assert_eq!(
+            fmi2GetStringStatus(f.c, fmi2StatusKind_fmi2PendingStatus, &mut s),
+            ERROR
+        );
     }
     assert_eq!(f.step(0.001, 0.001), ERROR); // StepFailed: no more steps
     assert_eq!(f.terminate(), OK);
@@ -277,7 +395,10 @@ fn discard_and_error_paths() {
     // SAFETY: live component.
     unsafe {
         let mut st = OK;
-        assert_eq!(fmi2GetStatus(g.c, fmi2StatusKind_fmi2DoStepStatus, &mut st), ERROR);
+        assert_eq!(
+            fmi2GetStatus(g.c, fmi2StatusKind_fmi2DoStepStatus, &mut st),
+            ERROR
+        );
     }
     assert_eq!(g.set_real(&[U], &[-999.0]), OK);
     assert_eq!(g.step(0.0, 0.1), ERROR);
@@ -418,9 +539,15 @@ fn debug_logging_categories() {
     let f = Fmu::new("log");
     assert_eq!(f.enter_init(), OK);
     assert_eq!(f.log.len(), 0); // logging off: no debug messages
-    assert_eq!(f.debug_logging(true, &["logEvents", "noSuchCategory"]), ERROR);
+    assert_eq!(
+        f.debug_logging(true, &["logEvents", "noSuchCategory"]),
+        ERROR
+    );
     let m = f.log.take().pop().unwrap();
-    assert!(m.text.contains("fmi2SetDebugLogging: unknown log category \"noSuchCategory\""));
+    assert!(
+        m.text
+            .contains("fmi2SetDebugLogging: unknown log category \"noSuchCategory\"")
+    );
     assert_eq!(m.instance, "log");
     assert_eq!(f.exit_init(), OK);
     assert_eq!(f.log.len(), 0); // the failed call enabled nothing
@@ -436,7 +563,10 @@ fn debug_logging_categories() {
     assert_eq!(f.enter_init(), OK);
     assert!(f.log.contains("entered initialization mode"));
     // SAFETY: live component; NULL categories with n > 0 is rejected.
-    assert_eq!(unsafe { fmi2SetDebugLogging(f.c, 1, 1, ptr::null()) }, ERROR);
+    assert_eq!(
+        unsafe { fmi2SetDebugLogging(f.c, 1, 1, ptr::null()) },
+        ERROR
+    );
     // logAll enables everything
     let g = Fmu::new("logall");
     assert_eq!(g.debug_logging(true, &["logAll"]), OK);
@@ -460,11 +590,19 @@ fn panic_becomes_fatal() {
     assert_eq!(f.step(0.0, 0.1), FATAL);
     let m = f.log.take().pop().unwrap();
     assert_eq!((m.status, m.category.as_str()), (FATAL, "logStatusFatal"));
-    assert!(m.text.contains("fmi2DoStep: internal error (panic): test panic"), "{}", m.text);
+    assert!(
+        m.text
+            .contains("fmi2DoStep: internal error (panic): test panic"),
+        "{}",
+        m.text
+    );
     // only fmi2FreeInstance is allowed now
     assert_eq!(f.reset(), ERROR);
     assert_eq!(f.get_real(&[U]).0, ERROR);
-    assert!(f.last_error().contains("illegal call sequence (state Fatal)"));
+    assert!(
+        f.last_error()
+            .contains("illegal call sequence (state Fatal)")
+    );
     let mut s = ptr::null_mut();
     assert_eq!(f.get_state(&mut s), ERROR);
     // Drop frees it.
