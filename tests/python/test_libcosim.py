@@ -45,9 +45,17 @@ def test_connected(cosim, plant_fmu):
 
 
 def test_ftdsmc_late_rms_below_1e_4(cosim):
-    e = cosim.vector("controller", "e")
-    rms = np.sqrt(np.mean(e[cosim.t >= 0.5 * T_END] ** 2, axis=0))
-    print("libcosim FTDSMC late RMS", rms)
+    """Tracking error at t_k = plant eta(t_k) - controller eta_d(t_k) (both read after the step
+    to t_k). The controller's own output e at t_k is eta(t_{k-1}) - eta_d(t_k) in this exchange
+    (its inputs are one step old), biased by about |eta_dot| h ~ 2e-5: printed, not asserted.
+    Scratch run of the uuv library with this exchange (one-step-delayed measurement): late RMS
+    [2.6e-5, 7.2e-6, 1.3e-5, 3.4e-5, 1.8e-5], the same as Gauss-Seidel to 2-3 digits."""
+    eta = cosim.vector("plant", "eta")
+    eta_d = cosim.vector("controller", "eta_d")
+    late = cosim.t >= 0.5 * T_END
+    rms = np.sqrt(np.mean((eta - eta_d)[late] ** 2, axis=0))
+    rms_e_output = np.sqrt(np.mean(cosim.vector("controller", "e")[late] ** 2, axis=0))
+    print("libcosim FTDSMC late RMS of eta - eta_d", rms, "; of the controller's e output", rms_e_output)
     assert np.all(rms < 1e-4), rms
 
 
