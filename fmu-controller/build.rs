@@ -1,0 +1,5 @@
+fn main() {
+    // Keep the .so's dynamic symbol table to the fmi2* functions: hide every symbol that comes
+    // from a static archive (e.g. fmi-sys's `callback_log`).
+    println!("cargo:rustc-cdylib-link-arg=-Wl,--exclude-libs,ALL");
+}

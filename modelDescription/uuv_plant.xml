@@ -1,0 +1,328 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="uuv_plant" guid="{d82e8fa0-8d0b-58c3-8d97-35ebaaa8a833}" description="5-DOF unmanned underwater vehicle (eqs. 1-2 of the FTDSMC paper; BlueROV2 Heavy defaults) under the paper's ocean disturbance, integrated with classical RK4" author="uuv-fmu" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="uuv_plant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N.m.s/rad">
+      <BaseUnit kg="1" m="2" s="-1" rad="-1"/>
+    </Unit>
+    <Unit name="N.m.s2/rad2">
+      <BaseUnit kg="1" m="2" rad="-2"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
+    </Unit>
+    <Unit name="N.s2/m2">
+      <BaseUnit kg="1" m="-1"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Log events: initialization, termination, reset, state restore"/>
+    <Category name="logStatusWarning" description="Log messages with status fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Log messages with status fmi2Discard"/>
+    <Category name="logStatusError" description="Log messages with status fmi2Error"/>
+    <Category name="logStatusFatal" description="Log messages with status fmi2Fatal"/>
+    <Category name="logAll" description="Log all messages"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="100.0" stepSize="0.001"/>
+  <ModelVariables>
+    <ScalarVariable name="tau[1]" valueReference="0" description="Body-frame control force/moment, surge/x" causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau[2]" valueReference="1" description="Body-frame control force/moment, sway/y" causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau[3]" valueReference="2" description="Body-frame control force/moment, heave/z" causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau[4]" valueReference="3" description="Body-frame control force/moment, pitch/theta" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau[5]" valueReference="4" description="Body-frame control force/moment, yaw/psi" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_ext[1]" valueReference="5" description="Extra external body-frame force/moment (added to tau and the disturbance), surge/x" causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_ext[2]" valueReference="6" description="Extra external body-frame force/moment (added to tau and the disturbance), sway/y" causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_ext[3]" valueReference="7" description="Extra external body-frame force/moment (added to tau and the disturbance), heave/z" causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_ext[4]" valueReference="8" description="Extra external body-frame force/moment (added to tau and the disturbance), pitch/theta" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_ext[5]" valueReference="9" description="Extra external body-frame force/moment (added to tau and the disturbance), yaw/psi" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta[1]" valueReference="10" description="Earth-frame (NED) position and attitude, surge/x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta[2]" valueReference="11" description="Earth-frame (NED) position and attitude, sway/y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta[3]" valueReference="12" description="Earth-frame (NED) position and attitude, heave/z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta[4]" valueReference="13" description="Earth-frame (NED) position and attitude, pitch/theta" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta[5]" valueReference="14" description="Earth-frame (NED) position and attitude, yaw/psi" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="nu[1]" valueReference="15" description="Body-frame velocity, surge/x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="nu[2]" valueReference="16" description="Body-frame velocity, sway/y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="nu[3]" valueReference="17" description="Body-frame velocity, heave/z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="nu[4]" valueReference="18" description="Body-frame velocity, pitch/theta" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="nu[5]" valueReference="19" description="Body-frame velocity, yaw/psi" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_dot[1]" valueReference="20" description="Earth-frame velocity J(eta) nu, surge/x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_dot[2]" valueReference="21" description="Earth-frame velocity J(eta) nu, sway/y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_dot[3]" valueReference="22" description="Earth-frame velocity J(eta) nu, heave/z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_dot[4]" valueReference="23" description="Earth-frame velocity J(eta) nu, pitch/theta" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_dot[5]" valueReference="24" description="Earth-frame velocity J(eta) nu, yaw/psi" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_ddot[1]" valueReference="25" description="Earth-frame acceleration with the current tau applied (direct feedthrough), surge/x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_ddot[2]" valueReference="26" description="Earth-frame acceleration with the current tau applied (direct feedthrough), sway/y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_ddot[3]" valueReference="27" description="Earth-frame acceleration with the current tau applied (direct feedthrough), heave/z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_ddot[4]" valueReference="28" description="Earth-frame acceleration with the current tau applied (direct feedthrough), pitch/theta" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_ddot[5]" valueReference="29" description="Earth-frame acceleration with the current tau applied (direct feedthrough), yaw/psi" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_d[1]" valueReference="30" description="Ocean disturbance being applied (eq. 29, times the scale), surge/x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_d[2]" valueReference="31" description="Ocean disturbance being applied (eq. 29, times the scale), sway/y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_d[3]" valueReference="32" description="Ocean disturbance being applied (eq. 29, times the scale), heave/z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_d[4]" valueReference="33" description="Ocean disturbance being applied (eq. 29, times the scale), pitch/theta" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_d[5]" valueReference="34" description="Ocean disturbance being applied (eq. 29, times the scale), yaw/psi" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="m" valueReference="35" description="Rigid-body mass" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" start="13.5" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="Iy" valueReference="36" description="Pitch moment of inertia" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="0.23" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="Iz" valueReference="37" description="Yaw moment of inertia" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="0.37" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="added_mass[1]" valueReference="38" description="Added mass magnitude (|X_udot|, |Y_vdot|, |Z_wdot|, |M_qdot|, |N_rdot|), surge/x" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" start="6.36"/>
+    </ScalarVariable>
+    <ScalarVariable name="added_mass[2]" valueReference="39" description="Added mass magnitude (|X_udot|, |Y_vdot|, |Z_wdot|, |M_qdot|, |N_rdot|), sway/y" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" start="7.12"/>
+    </ScalarVariable>
+    <ScalarVariable name="added_mass[3]" valueReference="40" description="Added mass magnitude (|X_udot|, |Y_vdot|, |Z_wdot|, |M_qdot|, |N_rdot|), heave/z" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" start="18.68"/>
+    </ScalarVariable>
+    <ScalarVariable name="added_mass[4]" valueReference="41" description="Added mass magnitude (|X_udot|, |Y_vdot|, |Z_wdot|, |M_qdot|, |N_rdot|), pitch/theta" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="0.135"/>
+    </ScalarVariable>
+    <ScalarVariable name="added_mass[5]" valueReference="42" description="Added mass magnitude (|X_udot|, |Y_vdot|, |Z_wdot|, |M_qdot|, |N_rdot|), yaw/psi" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="0.222"/>
+    </ScalarVariable>
+    <ScalarVariable name="d_lin[1]" valueReference="43" description="Linear damping coefficient, surge/x" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m" start="13.7"/>
+    </ScalarVariable>
+    <ScalarVariable name="d_lin[2]" valueReference="44" description="Linear damping coefficient, sway/y" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="d_lin[3]" valueReference="45" description="Linear damping coefficient, heave/z" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m" start="33.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="d_lin[4]" valueReference="46" description="Linear damping coefficient, pitch/theta" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" start="0.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="d_lin[5]" valueReference="47" description="Linear damping coefficient, yaw/psi" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="d_quad[1]" valueReference="48" description="Quadratic damping coefficient, surge/x" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s2/m2" start="141.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="d_quad[2]" valueReference="49" description="Quadratic damping coefficient, sway/y" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s2/m2" start="217.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="d_quad[3]" valueReference="50" description="Quadratic damping coefficient, heave/z" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s2/m2" start="190.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="d_quad[4]" valueReference="51" description="Quadratic damping coefficient, pitch/theta" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s2/rad2" start="0.47"/>
+    </ScalarVariable>
+    <ScalarVariable name="d_quad[5]" valueReference="52" description="Quadratic damping coefficient, yaw/psi" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s2/rad2" start="1.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="W" valueReference="53" description="Weight m g" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" start="132.57" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="B" valueReference="54" description="Buoyancy rho g V" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" start="131.588" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="zg" valueReference="55" description="Centre of gravity z (NED, positive down)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="zb" valueReference="56" description="Centre of buoyancy z (NED; -0.01 = 1 cm above the CG)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="-0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_0[1]" valueReference="57" description="Initial position and attitude (|theta| &lt; pi/2), surge/x" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_0[2]" valueReference="58" description="Initial position and attitude (|theta| &lt; pi/2), sway/y" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_0[3]" valueReference="59" description="Initial position and attitude (|theta| &lt; pi/2), heave/z" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_0[4]" valueReference="60" description="Initial position and attitude (|theta| &lt; pi/2), pitch/theta" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_0[5]" valueReference="61" description="Initial position and attitude (|theta| &lt; pi/2), yaw/psi" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="nu_0[1]" valueReference="62" description="Initial body-frame velocity, surge/x" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="nu_0[2]" valueReference="63" description="Initial body-frame velocity, sway/y" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="nu_0[3]" valueReference="64" description="Initial body-frame velocity, heave/z" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="nu_0[4]" valueReference="65" description="Initial body-frame velocity, pitch/theta" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="nu_0[5]" valueReference="66" description="Initial body-frame velocity, yaw/psi" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="disturbance_scale" valueReference="67" description="Scale factor of the ocean disturbance of eq. 29" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="max_step" valueReference="68" description="Largest internal RK4 step; a communication step uses ceil(h / max_step) equal sub-steps" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0.001" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="disturbance_enabled" valueReference="0" description="Apply the ocean disturbance of eq. 29" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="11" dependencies="" dependenciesKind=""/>
+      <Unknown index="12" dependencies="" dependenciesKind=""/>
+      <Unknown index="13" dependencies="" dependenciesKind=""/>
+      <Unknown index="14" dependencies="" dependenciesKind=""/>
+      <Unknown index="15" dependencies="" dependenciesKind=""/>
+      <Unknown index="16" dependencies="" dependenciesKind=""/>
+      <Unknown index="17" dependencies="" dependenciesKind=""/>
+      <Unknown index="18" dependencies="" dependenciesKind=""/>
+      <Unknown index="19" dependencies="" dependenciesKind=""/>
+      <Unknown index="20" dependencies="" dependenciesKind=""/>
+      <Unknown index="21" dependencies="" dependenciesKind=""/>
+      <Unknown index="22" dependencies="" dependenciesKind=""/>
+      <Unknown index="23" dependencies="" dependenciesKind=""/>
+      <Unknown index="24" dependencies="" dependenciesKind=""/>
+      <Unknown index="25" dependencies="" dependenciesKind=""/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 10" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 7 8 9 10" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 7 8 9 10" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="29" dependencies="1 2 3 4 5 6 7 8 9 10" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="30" dependencies="1 2 3 4 5 6 7 8 9 10" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="31" dependencies="" dependenciesKind=""/>
+      <Unknown index="32" dependencies="" dependenciesKind=""/>
+      <Unknown index="33" dependencies="" dependenciesKind=""/>
+      <Unknown index="34" dependencies="" dependenciesKind=""/>
+      <Unknown index="35" dependencies="" dependenciesKind=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
+      <Unknown index="18"/>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
