@@ -645,10 +645,17 @@ impl ModelDescriptionBuilder {
                 .collect(),
             default_experiment: self.default_experiment,
             extra_units: self.extra_units,
+            output_reals: Vec::new(),
             by_vr,
             guid: String::new(),
             xml: String::new(),
         };
+        md.output_reals = md
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Output && v.var_type() == VarType::Real)
+            .map(|v| v.vr)
+            .collect();
         let placeholder = md.render_xml("{00000000-0000-0000-0000-000000000000}");
         let uuid = uuid::Uuid::new_v5(&GUID_NAMESPACE, placeholder.as_bytes());
         md.guid = format!("{{{}}}", uuid.hyphenated());
@@ -676,6 +683,7 @@ pub struct ModelDescription {
     default_experiment: Option<DefaultExperiment>,
     extra_units: Vec<(String, BaseUnit)>,
     by_vr: [Vec<usize>; 4],
+    output_reals: Vec<u32>,
     guid: String,
     xml: String,
 }
@@ -727,6 +735,10 @@ impl ModelDescription {
         self.by_vr[t.index()]
             .get(vr as usize)
             .map(|&i| &self.variables[i])
+    }
+    /// Value references of the Real outputs.
+    pub fn real_outputs(&self) -> &[u32] {
+        &self.output_reals
     }
     /// Number of variables of type `t`.
     pub fn count(&self, t: VarType) -> usize {

@@ -339,6 +339,17 @@ impl<M: Fmi2Model> Instance<M> {
         } else {
             return Ok(());
         }
+        // Never hand NaN/inf outputs to the host: a model that produced one is an error.
+        let desc = M::description();
+        for &vr in desc.real_outputs() {
+            let x = self.d.values.reals[vr as usize];
+            if !x.is_finite() {
+                let name = desc.variable(VarType::Real, vr).map_or("?", |v| v.name());
+                return err(format!(
+                    "the model computed a non-finite output `{name}` (vr {vr}) = {x}"
+                ));
+            }
+        }
         self.d.outputs_dirty = false;
         Ok(())
     }

@@ -6,7 +6,7 @@
 //!
 //! ## Writing an FMU crate
 //!
-//! ```ignore
+//! ```no_run
 //! // Cargo.toml: [lib] crate-type = ["cdylib", "rlib"]; dependency fmi2-cs, serde.
 //! // build.rs (hides the non-fmi2 symbols of the static libraries, e.g. fmi-sys's
 //! // `callback_log`, so that `nm -D --defined-only` shows only fmi2*):

@@ -258,6 +258,21 @@ fn argument_checks_are_all_or_nothing() {
 }
 
 #[test]
+fn non_finite_outputs_are_an_error() {
+    let f = Fmu::initialized("nan");
+    assert_eq!(f.set_real(&[U], &[12345.0]), OK);
+    assert_eq!(f.get_real(&[Y]).0, ERROR);
+    assert!(
+        f.last_error()
+            .contains("non-finite output `y` (vr 1) = NaN"),
+        "{}",
+        f.last_error()
+    );
+    assert_eq!(f.set_real(&[U], &[1.0]), OK);
+    assert_eq!(f.get_real(&[Y]).0, OK);
+}
+
+#[test]
 fn parameters_fixed_after_initialization() {
     let f = Fmu::initialized("fixed");
     assert_eq!(f.set_real(&[T], &[2.0]), ERROR);
@@ -577,11 +592,16 @@ fn debug_logging_categories() {
     assert_eq!(h.debug_logging(false, &[]), OK);
     assert_eq!(h.reset(), OK);
     assert!(h.log.contains("reset"));
-    // a % in a message never reaches the format string
+    // a % in a message never reaches the format string (the C logger would crash on %n)
     let s = Fmu::new("percent %s %n %d");
-    assert_eq!(s.step(0.0, 1.0), ERROR);
+    assert_eq!(s.debug_logging(true, &["%s%n%s%n"]), ERROR);
     let m = s.log.take().pop().unwrap();
     assert_eq!(m.instance, "percent %s %n %d");
+    assert!(
+        m.text.contains("unknown log category \"%s%n%s%n\""),
+        "{}",
+        m.text
+    );
 }
 
 #[test]

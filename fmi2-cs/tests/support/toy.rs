@@ -100,6 +100,10 @@ impl Fmi2Model for Toy {
         })
     }
     fn update_outputs(s: &ToyState, v: &mut Values, _t: f64) -> Result<(), String> {
+        if v.real(U) == 12345.0 {
+            v.set_real(Y, f64::NAN); // test trigger for the non-finite output guard
+            return Ok(());
+        }
         let ft = if v.boolean(FEEDTHROUGH) {
             v.real(K) * v.real(U)
         } else {
