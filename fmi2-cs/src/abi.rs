@@ -438,6 +438,7 @@ pub unsafe fn set_string<M: Fmi2Model>(
             };
             let strs: Vec<Option<&CStr>> = x
                 .iter()
+                // SAFETY: non-NULL strings are NUL-terminated (contract).
                 .map(|&p| (!p.is_null()).then(|| CStr::from_ptr(p)))
                 .collect();
             i.set_string(vrs, &strs)
@@ -459,6 +460,7 @@ pub unsafe fn get_fmu_state<M: Fmi2Model>(
             if state.is_null() {
                 return Err(Failure::Error("NULL FMUstate pointer".into()));
             }
+            // SAFETY: `state` is non-NULL and points to the host's fmi2FMUstate variable.
             let existing = (*state).cast::<Dynamic<M::State>>();
             if existing.is_null() {
                 *state = Box::into_raw(Box::new(i.snapshot())).cast();
@@ -503,6 +505,7 @@ pub unsafe fn free_fmu_state<M: Fmi2Model>(
             if state.is_null() {
                 return Err(Failure::Error("NULL FMUstate pointer".into()));
             }
+            // SAFETY: `state` is non-NULL and points to the host's fmi2FMUstate variable.
             let p = (*state).cast::<Dynamic<M::State>>();
             if !p.is_null() {
                 // SAFETY: created by Box::into_raw in this FMU and freed once.
@@ -558,6 +561,7 @@ pub unsafe fn serialize_fmu_state<M: Fmi2Model>(
             if state.is_null() || buf.is_null() {
                 return Err(Failure::Error("NULL FMUstate or buffer".into()));
             }
+            // SAFETY: a non-NULL FMU state was created by this FMU (contract).
             let d = &*state.cast::<Dynamic<M::State>>();
             let bytes = serialize_state(M::description().guid(), d)?;
             if bytes.len() > size {
@@ -566,6 +570,7 @@ pub unsafe fn serialize_fmu_state<M: Fmi2Model>(
                     bytes.len()
                 )));
             }
+            // SAFETY: `buf` has `size >= bytes.len()` writable bytes (contract + check above).
             ptr::copy_nonoverlapping(bytes.as_ptr(), buf.cast::<u8>(), bytes.len());
             Ok(OK)
         })
@@ -593,6 +598,7 @@ pub unsafe fn deserialize_fmu_state<M: Fmi2Model>(
                 return Err(Failure::Error("NULL serializedState with size > 0".into()));
             };
             let d: Dynamic<M::State> = deserialize_state(M::description(), bytes)?;
+            // SAFETY: `state` is non-NULL; a non-NULL `*state` was created by this FMU.
             let existing = (*state).cast::<Dynamic<M::State>>();
             if existing.is_null() {
                 *state = Box::into_raw(Box::new(d)).cast();
