@@ -111,3 +111,34 @@ impl Values {
         ]
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Values;
+
+    #[test]
+    fn accessors() {
+        let mut v = Values {
+            reals: vec![0.0; 5],
+            integers: vec![0; 3],
+            booleans: vec![false; 2],
+            strings: vec![String::new(); 1],
+        };
+        v.set_reals::<3>(1, &[1.0, 2.0, 3.0]);
+        assert_eq!(v.reals::<3>(1), [1.0, 2.0, 3.0]);
+        assert_eq!(v.real(0), 0.0);
+        v.set_real(4, 9.0);
+        assert_eq!(v.reals::<2>(3), [3.0, 9.0]);
+        v.set_integers::<2>(1, &[7, 8]);
+        assert_eq!(v.integers::<3>(0), [0, 7, 8]);
+        v.set_integer(0, -1);
+        assert_eq!(v.integer(0), -1);
+        v.set_booleans::<2>(0, &[true, false]);
+        assert!(v.boolean(0) && !v.boolean(1));
+        v.set_boolean(1, true);
+        assert_eq!(v.booleans::<2>(0), [true, true]);
+        v.set_string(0, "abc");
+        assert_eq!(v.string(0), "abc");
+        assert_eq!(v.counts(), [5, 3, 2, 1]);
+    }
+}
