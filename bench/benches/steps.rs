@@ -1,0 +1,142 @@
+//! One communication step of 1 ms, directly in the library and through the C ABI of the
+//! built `.so`, side by side (the ratio is the FMI layer's overhead), and the plant step's
+//! growth with the number of RK4 sub-steps.
+//!
+//! Inputs are replayed from the paper's 100 s closed loop (`Recorded`), identical on both
+//! sides; every 100,000 steps the instance (or the library state) starts over from t = 0, so
+//! the state follows the paper's trajectory (the re-instantiation costs ~0.1 ns per step).
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use uuv::plant::PlantConfig;
+use uuv_bench::{DirectController, DirectPlant, FmuController, FmuPlant, Fmus, H, Mode, Recorded};
+
+const REPLAY: usize = 100_000;
+
+fn fmus() -> Fmus {
+    Fmus::load().unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn plant_step(c: &mut Criterion) {
+    let fmus = fmus();
+    let rec = Recorded::paper(Mode::Ftdsmc, REPLAY);
+    let mut g = c.benchmark_group("plant_step_1ms");
+    let mut direct = DirectPlant::new(&PlantConfig::default(), H);
+    let mut i = 0usize;
+    g.bench_function("direct", |b| {
+        b.iter(|| {
+            if i == REPLAY {
+                direct = DirectPlant::new(&PlantConfig::default(), H);
+                i = 0;
+            }
+            let out = direct.step(black_box(&rec.tau[i]));
+            i += 1;
+            black_box(out)
+        })
+    });
+    let mut fmu = FmuPlant::new(&fmus.plant, H, None).unwrap();
+    let mut i = 0usize;
+    g.bench_function("fmu_c_abi", |b| {
+        b.iter(|| {
+            if i == REPLAY {
+                fmu = FmuPlant::new(&fmus.plant, H, None).unwrap();
+                i = 0;
+            }
+            let out = fmu.step(black_box(&rec.tau[i]));
+            i += 1;
+            black_box(out[0])
+        })
+    });
+    g.finish();
+}
+
+fn controller_step(c: &mut Criterion) {
+    let fmus = fmus();
+    for mode in [Mode::Ftdsmc, Mode::Pd] {
+        let rec = Recorded::paper(mode, REPLAY);
+        let mut g = c.benchmark_group(format!("controller_step_{}", mode.name()));
+        let mut direct = DirectController::new(mode, H);
+        let mut i = 0usize;
+        g.bench_function("direct", |b| {
+            b.iter(|| {
+                if i == REPLAY {
+                    direct = DirectController::new(mode, H);
+                    i = 0;
+                }
+                let out = direct.step(black_box(&rec.meas[i]));
+                i += 1;
+                black_box(out)
+            })
+        });
+        let mut fmu = FmuController::new(&fmus.controller, mode, H).unwrap();
+        let mut i = 0usize;
+        g.bench_function("fmu_c_abi", |b| {
+            b.iter(|| {
+                if i == REPLAY {
+                    fmu = FmuController::new(&fmus.controller, mode, H).unwrap();
+                    i = 0;
+                }
+                let out = fmu.step(black_box(&rec.meas[i]));
+                i += 1;
+                black_box(out[0])
+            })
+        });
+        g.finish();
+    }
+}
+
+fn plant_substeps(c: &mut Criterion) {
+    let fmus = fmus();
+    let rec = Recorded::paper(Mode::Ftdsmc, REPLAY);
+    let mut g = c.benchmark_group("plant_substeps_per_1ms_step");
+    for n in [1u32, 2, 4, 8, 16, 32] {
+        let max_step = H / n as f64;
+        let config = PlantConfig {
+            max_step,
+            ..Default::default()
+        };
+        let mut direct = DirectPlant::new(&config, H);
+        let mut i = 0usize;
+        g.bench_with_input(BenchmarkId::new("direct", n), &n, |b, _| {
+            b.iter(|| {
+                if i == REPLAY {
+                    direct = DirectPlant::new(&config, H);
+                    i = 0;
+                }
+                let out = direct.step(black_box(&rec.tau[i]));
+                i += 1;
+                black_box(out)
+            })
+        });
+        let mut fmu = FmuPlant::new(&fmus.plant, H, Some(max_step)).unwrap();
+        let mut i = 0usize;
+        g.bench_with_input(BenchmarkId::new("fmu_c_abi", n), &n, |b, _| {
+            b.iter(|| {
+                if i == REPLAY {
+                    fmu = FmuPlant::new(&fmus.plant, H, Some(max_step)).unwrap();
+                    i = 0;
+                }
+                let out = fmu.step(black_box(&rec.tau[i]));
+                i += 1;
+                black_box(out[0])
+            })
+        });
+    }
+    g.finish();
+}
+
+fn config() -> Criterion {
+    Criterion::default()
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(3))
+        .noise_threshold(0.03)
+}
+
+criterion_group! {
+    name = benches;
+    config = config();
+    targets = plant_step, controller_step, plant_substeps
+}
+criterion_main!(benches);

@@ -1,0 +1,89 @@
+//! Runs N one-millisecond steps of one variant, for instruction counting with
+//! `valgrind --tool=callgrind` (deterministic, unlike wall time):
+//!
+//! ```text
+//! cargo build --release -p uuv-bench --bin profile
+//! valgrind --tool=callgrind --toggle-collect='*measured*' target/release/profile pd-fmu 10000
+//! ```
+//!
+//! Variants: plant-direct, plant-fmu, ftdsmc-direct, ftdsmc-fmu, pd-direct, pd-fmu,
+//! loop-direct, loop-fmu (the FTDSMC closed loop).
+
+use std::hint::black_box;
+
+use uuv::plant::PlantConfig;
+use uuv_bench::{
+    DirectController, DirectPlant, FmuClosedLoop, FmuController, FmuPlant, Fmus, H, Mode, Recorded,
+    direct_closed_loop,
+};
+
+/// The measured part: `valgrind --tool=callgrind --toggle-collect='*measured*'` counts only
+/// this (set-up and the recorded inputs excluded).
+#[inline(never)]
+fn measured(n: usize, mut f: impl FnMut(usize)) {
+    for k in 0..n {
+        f(k);
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let usage = "usage: profile VARIANT STEPS (VARIANT: plant-direct plant-fmu ftdsmc-direct \
+                 ftdsmc-fmu pd-direct pd-fmu loop-direct loop-fmu)";
+    let (Some(variant), Some(n)) = (
+        args.get(1),
+        args.get(2).and_then(|s| s.parse::<usize>().ok()),
+    ) else {
+        eprintln!("{usage}");
+        std::process::exit(2);
+    };
+    let fmus = Fmus::load().unwrap_or_else(|e| panic!("{e}"));
+    let mode = if variant.starts_with("pd") {
+        Mode::Pd
+    } else {
+        Mode::Ftdsmc
+    };
+    let rec = Recorded::paper(mode, n.clamp(1, 100_000));
+    let m = rec.tau.len();
+    match variant.as_str() {
+        "plant-direct" => {
+            let mut p = DirectPlant::new(&PlantConfig::default(), H);
+            measured(n, |k| {
+                black_box(p.step(&rec.tau[k % m]));
+            });
+        }
+        "plant-fmu" => {
+            let mut p = FmuPlant::new(&fmus.plant, H, None).unwrap();
+            measured(n, |k| {
+                black_box(p.step(&rec.tau[k % m]));
+            });
+        }
+        "ftdsmc-direct" | "pd-direct" => {
+            let mut c = DirectController::new(mode, H);
+            measured(n, |k| {
+                black_box(c.step(&rec.meas[k % m]));
+            });
+        }
+        "ftdsmc-fmu" | "pd-fmu" => {
+            let mut c = FmuController::new(&fmus.controller, mode, H).unwrap();
+            measured(n, |k| {
+                black_box(c.step(&rec.meas[k % m]));
+            });
+        }
+        "loop-direct" => {
+            measured(1, |_| {
+                black_box(direct_closed_loop(Mode::Ftdsmc, n as u64));
+            });
+        }
+        "loop-fmu" => {
+            let mut lp = FmuClosedLoop::new(&fmus, Mode::Ftdsmc, n as f64 * H).unwrap();
+            measured(1, |_| {
+                black_box(lp.run(n as u64).unwrap());
+            });
+        }
+        _ => {
+            eprintln!("{usage}");
+            std::process::exit(2);
+        }
+    }
+}

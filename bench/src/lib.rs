@@ -1,0 +1,556 @@
+//! # uuv-bench: what the FMUs cost per step
+//!
+//! Shared by the criterion benches (`benches/`) and the binaries (`src/bin/`):
+//! - [`host`]: a minimal FMI 2.0 CS host over the C ABI of the built `.so` files (the only
+//!   module with `unsafe`);
+//! - the same work two ways: [`DirectPlant`] / [`DirectController`] call `uuv` directly,
+//!   [`FmuPlant`] / [`FmuController`] go through `fmi2SetReal` / `fmi2DoStep` /
+//!   `fmi2GetReal`;
+//! - closed loops of the paper scenario through the C ABI ([`FmuClosedLoop`]) and directly
+//!   (`uuv::sim::ClosedLoop`).
+//!
+//! The `.so` files are found in `$UUV_FMU_LIB_DIR` (default `<workspace>/target/release`):
+//! build them with `cargo build --release -p fmu-plant -p fmu-controller` in the same
+//! target directory.
+
+pub mod host;
+
+pub use host::{CallError, Fmu, Instance};
+
+use uuv::Vector5;
+use uuv::control::{ControlOutput, Controller, ControllerState, Measurement};
+use uuv::plant::{Plant, PlantConfig, PlantOutputs, PlantState};
+use uuv::scenario::PaperReference;
+use uuv::sim::{ClosedLoop, SimConfig};
+
+/// The communication step of the paper scenario [s].
+pub const H: f64 = 1e-3;
+
+/// Value references of `uuv_plant` (mirrors `fmu_plant::vr`; checked against
+/// `modelDescription/uuv_plant.xml` by this crate's tests).
+pub mod plant_vr {
+    pub const TAU: u32 = 0;
+    pub const ETA: u32 = 10;
+    pub const NU: u32 = 15;
+    pub const ETA_DOT: u32 = 20;
+    pub const ETA_DDOT: u32 = 25;
+    pub const MAX_STEP: u32 = 68;
+}
+
+/// Value references of `uuv_controller` (mirrors `fmu_controller::vr`).
+pub mod controller_vr {
+    pub const ETA: u32 = 0;
+    pub const ETA_DOT: u32 = 5;
+    pub const ETA_DDOT: u32 = 10;
+    pub const TAU: u32 = 30;
+    pub const E: u32 = 35;
+    pub const S: u32 = 40;
+    pub const ETA_D: u32 = 45;
+    /// Integer.
+    pub const MODE: u32 = 0;
+}
+
+/// The 5-vectors starting at `firsts`, concatenated (`M` = 5 * `firsts.len()`).
+const fn range5<const M: usize>(firsts: &[u32]) -> [u32; M] {
+    assert!(M == 5 * firsts.len());
+    let mut out = [0u32; M];
+    let mut i = 0;
+    while i < M {
+        out[i] = firsts[i / 5] + (i % 5) as u32;
+        i += 1;
+    }
+    out
+}
+
+/// What a master reads from the plant each step (as the fmpy master): eta, eta_dot,
+/// eta_ddot, nu. The first 15 are the controller's inputs.
+pub const PLANT_OUT: [u32; 20] = range5(&[
+    plant_vr::ETA,
+    plant_vr::ETA_DOT,
+    plant_vr::ETA_DDOT,
+    plant_vr::NU,
+]);
+pub const PLANT_TAU: [u32; 5] = range5(&[plant_vr::TAU]);
+pub const CONTROLLER_IN: [u32; 15] = range5(&[
+    controller_vr::ETA,
+    controller_vr::ETA_DOT,
+    controller_vr::ETA_DDOT,
+]);
+/// tau, e, s, eta_d; the first 5 are tau.
+pub const CONTROLLER_OUT: [u32; 20] = range5(&[
+    controller_vr::TAU,
+    controller_vr::E,
+    controller_vr::S,
+    controller_vr::ETA_D,
+]);
+
+/// `mode` of the controller FMU.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    Ftdsmc = 1,
+    Pd = 2,
+}
+
+impl Mode {
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::Ftdsmc => "ftdsmc",
+            Mode::Pd => "pd",
+        }
+    }
+
+    pub fn sim_config(self) -> SimConfig {
+        match self {
+            Mode::Ftdsmc => SimConfig::paper_ftdsmc(),
+            Mode::Pd => SimConfig::paper_pd(),
+        }
+    }
+}
+
+/// Both FMUs, loaded once.
+pub struct Fmus {
+    pub plant: Fmu,
+    pub controller: Fmu,
+}
+
+impl Fmus {
+    pub fn load() -> Result<Fmus, String> {
+        Ok(Fmus {
+            plant: Fmu::load("uuv_plant")?,
+            controller: Fmu::load("uuv_controller")?,
+        })
+    }
+}
+
+/// A plant instance in step mode: start values (= the paper scenario), `max_step` if given.
+pub fn plant_instance<'a>(
+    fmu: &'a Fmu,
+    name: &str,
+    stop: Option<f64>,
+    max_step: Option<f64>,
+) -> Result<Instance<'a>, String> {
+    let mut p = fmu.instantiate(name)?;
+    p.setup_experiment(0.0, stop).map_err(|e| e.to_string())?;
+    p.enter_initialization_mode().map_err(|e| e.to_string())?;
+    if let Some(m) = max_step {
+        p.set_real(&[plant_vr::MAX_STEP], &[m])
+            .map_err(|e| e.to_string())?;
+    }
+    p.exit_initialization_mode().map_err(|e| e.to_string())?;
+    Ok(p)
+}
+
+/// A controller instance in step mode with the paper's defaults and `mode`.
+pub fn controller_instance<'a>(
+    fmu: &'a Fmu,
+    name: &str,
+    stop: Option<f64>,
+    mode: Mode,
+) -> Result<Instance<'a>, String> {
+    let mut c = fmu.instantiate(name)?;
+    c.setup_experiment(0.0, stop).map_err(|e| e.to_string())?;
+    c.enter_initialization_mode().map_err(|e| e.to_string())?;
+    c.set_integer(&[controller_vr::MODE], &[mode as i32])
+        .map_err(|e| e.to_string())?;
+    c.exit_initialization_mode().map_err(|e| e.to_string())?;
+    Ok(c)
+}
+
+/// Inputs recorded from the paper's closed loop (direct library run), replayed cyclically by
+/// the single-FMU benchmarks so that both sides see realistic, identical inputs.
+pub struct Recorded {
+    /// tau_k applied to the plant at t_k.
+    pub tau: Vec<Vector5>,
+    /// The controller's measurement at t_k (eta, eta_dot, eta_ddot).
+    pub meas: Vec<Measurement>,
+}
+
+impl Recorded {
+    /// `steps` samples of the paper closed loop with `mode`.
+    pub fn paper(mode: Mode, steps: usize) -> Recorded {
+        let mut lp = ClosedLoop::new(mode.sim_config()).expect("paper config");
+        let mut tau = Vec::with_capacity(steps);
+        let mut meas = Vec::with_capacity(steps);
+        for _ in 0..steps {
+            let s = lp.step().expect("paper closed loop");
+            tau.push(s.control.tau);
+            meas.push(Measurement {
+                eta: s.plant.eta,
+                eta_dot: s.plant.eta_dot,
+                eta_ddot: s.plant.eta_ddot,
+            });
+        }
+        Recorded { tau, meas }
+    }
+}
+
+/// The plant stepped directly: exactly what the plant FMU's `fmi2DoStep` + `fmi2GetReal` of
+/// the outputs compute (`Plant::step`, then `Plant::outputs` at the new time).
+pub struct DirectPlant {
+    pub plant: Plant,
+    pub x: PlantState,
+    pub k: u64,
+    pub h: f64,
+}
+
+impl DirectPlant {
+    pub fn new(config: &PlantConfig, h: f64) -> DirectPlant {
+        DirectPlant {
+            plant: Plant::new(config).expect("plant config"),
+            x: PlantState::default(),
+            k: 0,
+            h,
+        }
+    }
+
+    /// One communication step with `tau` held; the outputs at the new time.
+    #[inline]
+    pub fn step(&mut self, tau: &Vector5) -> PlantOutputs {
+        let t = self.k as f64 * self.h;
+        self.plant
+            .step(&mut self.x, t, self.h, tau)
+            .expect("plant step");
+        self.k += 1;
+        self.plant
+            .outputs(self.k as f64 * self.h, &self.x, tau)
+            .expect("plant outputs")
+    }
+}
+
+/// The plant through the C ABI: `fmi2SetReal(tau)`, `fmi2DoStep`, `fmi2GetReal(eta, eta_dot,
+/// eta_ddot, nu)`.
+pub struct FmuPlant<'a> {
+    pub inst: Instance<'a>,
+    pub out: [f64; 20],
+    pub k: u64,
+    pub h: f64,
+}
+
+impl<'a> FmuPlant<'a> {
+    pub fn new(fmu: &'a Fmu, h: f64, max_step: Option<f64>) -> Result<FmuPlant<'a>, String> {
+        Ok(FmuPlant {
+            inst: plant_instance(fmu, "plant", None, max_step)?,
+            out: [0.0; 20],
+            k: 0,
+            h,
+        })
+    }
+
+    #[inline]
+    pub fn step(&mut self, tau: &Vector5) -> &[f64; 20] {
+        let t = self.k as f64 * self.h;
+        self.inst
+            .set_real(&PLANT_TAU, tau.as_slice())
+            .expect("set tau");
+        self.inst.do_step(t, self.h).expect("plant step");
+        self.k += 1;
+        self.inst
+            .get_real(&PLANT_OUT, &mut self.out)
+            .expect("get outputs");
+        &self.out
+    }
+}
+
+/// The controller stepped directly: exactly what the controller FMU's `fmi2GetReal` of the
+/// outputs and `fmi2DoStep` compute (reference sample + `Controller::output`, reference
+/// sample + `Controller::advance`), which is also what `uuv::sim::ClosedLoop::step` does.
+pub struct DirectController {
+    pub controller: Controller,
+    pub state: ControllerState,
+    pub reference: PaperReference,
+    pub k: u64,
+    pub h: f64,
+}
+
+impl DirectController {
+    pub fn new(mode: Mode, h: f64) -> DirectController {
+        let config = mode.sim_config();
+        DirectController {
+            controller: config.controller,
+            state: config.controller.initial_state(),
+            reference: config.reference,
+            k: 0,
+            h,
+        }
+    }
+
+    #[inline]
+    pub fn step(&mut self, meas: &Measurement) -> ControlOutput {
+        let t = self.k as f64 * self.h;
+        let r = self.reference.sample(t);
+        let out = self
+            .controller
+            .output(&self.state, meas, &r)
+            .expect("controller output");
+        let r = self.reference.sample(t);
+        self.controller
+            .advance(&mut self.state, meas, &r, self.h)
+            .expect("controller advance");
+        self.k += 1;
+        out
+    }
+}
+
+/// The controller through the C ABI: `fmi2SetReal(eta, eta_dot, eta_ddot)`,
+/// `fmi2GetReal(tau, e, s, eta_d)`, `fmi2DoStep`.
+pub struct FmuController<'a> {
+    pub inst: Instance<'a>,
+    pub input: [f64; 15],
+    pub out: [f64; 20],
+    pub k: u64,
+    pub h: f64,
+}
+
+impl<'a> FmuController<'a> {
+    pub fn new(fmu: &'a Fmu, mode: Mode, h: f64) -> Result<FmuController<'a>, String> {
+        Ok(FmuController {
+            inst: controller_instance(fmu, "controller", None, mode)?,
+            input: [0.0; 15],
+            out: [0.0; 20],
+            k: 0,
+            h,
+        })
+    }
+
+    #[inline]
+    pub fn step(&mut self, meas: &Measurement) -> &[f64; 20] {
+        let t = self.k as f64 * self.h;
+        self.input[0..5].copy_from_slice(meas.eta.as_slice());
+        self.input[5..10].copy_from_slice(meas.eta_dot.as_slice());
+        self.input[10..15].copy_from_slice(meas.eta_ddot.as_slice());
+        self.inst
+            .set_real(&CONTROLLER_IN, &self.input)
+            .expect("set inputs");
+        self.inst
+            .get_real(&CONTROLLER_OUT, &mut self.out)
+            .expect("get outputs");
+        self.inst.do_step(t, self.h).expect("controller step");
+        self.k += 1;
+        &self.out
+    }
+}
+
+/// The paper's closed loop through the C ABI of both FMUs, with the protocol of
+/// `docs/ARCHITECTURE.md` (Gauss-Seidel, controller first), as the fmpy master does it: one
+/// `fmi2GetReal` / `fmi2SetReal` per FMU and direction.
+pub struct FmuClosedLoop<'a> {
+    pub plant: Instance<'a>,
+    pub controller: Instance<'a>,
+    pub p_buf: [f64; 20],
+    pub c_buf: [f64; 20],
+    pub h: f64,
+    pub k: u64,
+}
+
+impl<'a> FmuClosedLoop<'a> {
+    /// Instantiated and initialized for a run to `t_end` (the stop time).
+    pub fn new(fmus: &'a Fmus, mode: Mode, t_end: f64) -> Result<FmuClosedLoop<'a>, String> {
+        Ok(FmuClosedLoop {
+            plant: plant_instance(&fmus.plant, "plant", Some(t_end), None)?,
+            controller: controller_instance(&fmus.controller, "controller", Some(t_end), mode)?,
+            p_buf: [0.0; 20],
+            c_buf: [0.0; 20],
+            h: H,
+            k: 0,
+        })
+    }
+
+    /// Protocol steps 1-2 at t_k: plant outputs into `p_buf`, controller outputs into `c_buf`.
+    #[inline]
+    pub fn sample(&mut self) -> Result<(), CallError> {
+        self.plant.get_real(&PLANT_OUT, &mut self.p_buf)?;
+        self.controller
+            .set_real(&CONTROLLER_IN, &self.p_buf[..15])?;
+        self.controller.get_real(&CONTROLLER_OUT, &mut self.c_buf)
+    }
+
+    /// One communication step t_k -> t_k + h.
+    #[inline]
+    pub fn step(&mut self) -> Result<(), CallError> {
+        let t = self.k as f64 * self.h;
+        self.sample()?;
+        self.plant.set_real(&PLANT_TAU, &self.c_buf[..5])?;
+        self.plant.do_step(t, self.h)?;
+        self.controller.do_step(t, self.h)?;
+        self.k += 1;
+        Ok(())
+    }
+
+    /// `steps` communication steps then the sample at t_N; returns eta(t_N).
+    pub fn run(&mut self, steps: u64) -> Result<[f64; 5], CallError> {
+        for _ in 0..steps {
+            self.step()?;
+        }
+        self.sample()?;
+        let mut eta = [0.0; 5];
+        eta.copy_from_slice(&self.p_buf[..5]);
+        Ok(eta)
+    }
+}
+
+/// The same closed loop in plain Rust (`uuv::sim::ClosedLoop`); returns eta(t_N).
+pub fn direct_closed_loop(mode: Mode, steps: u64) -> [f64; 5] {
+    let mut lp = ClosedLoop::new(mode.sim_config()).expect("paper config");
+    for _ in 0..steps {
+        lp.step().expect("closed loop step");
+    }
+    lp.sample().expect("sample").plant.eta.into()
+}
+
+/// Runs `f` `runs` times and returns the wall times in seconds, sorted.
+pub fn time_runs(runs: usize, mut f: impl FnMut()) -> Vec<f64> {
+    let mut t: Vec<f64> = (0..runs)
+        .map(|_| {
+            let t0 = std::time::Instant::now();
+            f();
+            t0.elapsed().as_secs_f64()
+        })
+        .collect();
+    t.sort_by(f64::total_cmp);
+    t
+}
+
+/// The median of sorted values.
+pub fn median(sorted: &[f64]) -> f64 {
+    let n = sorted.len();
+    if n == 0 {
+        f64::NAN
+    } else if n % 2 == 1 {
+        sorted[n / 2]
+    } else {
+        0.5 * (sorted[n / 2 - 1] + sorted[n / 2])
+    }
+}
+
+/// `VmRSS` and `VmHWM` of this process from `/proc/self/status`, in bytes.
+pub fn rss_and_hwm() -> (u64, u64) {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    let field = |name: &str| {
+        status
+            .lines()
+            .find_map(|l| l.strip_prefix(name))
+            .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<u64>().ok())
+            .map_or(0, |kb| kb * 1024)
+    };
+    (field("VmRSS:"), field("VmHWM:"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// name -> (value reference, type element) from a committed model description.
+    fn variables(id: &str) -> Vec<(String, u32, String)> {
+        let path = host::workspace_root().join(format!("modelDescription/{id}.xml"));
+        let xml = std::fs::read_to_string(path).unwrap();
+        let attr = |s: &str, a: &str| -> String {
+            let start = s.find(&format!(" {a}=\"")).unwrap() + a.len() + 3;
+            s[start..start + s[start..].find('"').unwrap()].to_owned()
+        };
+        xml.split("<ScalarVariable")
+            .skip(1)
+            .map(|v| {
+                let ty = ["Real", "Integer", "Boolean", "String"]
+                    .into_iter()
+                    .find(|t| v.contains(&format!("<{t}")))
+                    .unwrap();
+                (
+                    attr(v, "name"),
+                    attr(v, "valueReference").parse().unwrap(),
+                    ty.to_owned(),
+                )
+            })
+            .collect()
+    }
+
+    fn vr_of(vars: &[(String, u32, String)], name: &str, ty: &str) -> u32 {
+        vars.iter()
+            .find(|(n, _, t)| n == name && t == ty)
+            .unwrap_or_else(|| panic!("no {ty} variable {name}"))
+            .1
+    }
+
+    #[test]
+    fn value_references_match_the_model_descriptions() {
+        let p = variables("uuv_plant");
+        for (base, vrs) in [
+            ("eta", &PLANT_OUT[0..5]),
+            ("eta_dot", &PLANT_OUT[5..10]),
+            ("eta_ddot", &PLANT_OUT[10..15]),
+            ("nu", &PLANT_OUT[15..20]),
+            ("tau", &PLANT_TAU[..]),
+        ] {
+            for (i, &vr) in vrs.iter().enumerate() {
+                assert_eq!(vr_of(&p, &format!("{base}[{}]", i + 1), "Real"), vr);
+            }
+        }
+        assert_eq!(vr_of(&p, "max_step", "Real"), plant_vr::MAX_STEP);
+        let c = variables("uuv_controller");
+        for (base, vrs) in [
+            ("eta", &CONTROLLER_IN[0..5]),
+            ("eta_dot", &CONTROLLER_IN[5..10]),
+            ("eta_ddot", &CONTROLLER_IN[10..15]),
+            ("tau", &CONTROLLER_OUT[0..5]),
+            ("e", &CONTROLLER_OUT[5..10]),
+            ("s", &CONTROLLER_OUT[10..15]),
+            ("eta_d", &CONTROLLER_OUT[15..20]),
+        ] {
+            for (i, &vr) in vrs.iter().enumerate() {
+                assert_eq!(vr_of(&c, &format!("{base}[{}]", i + 1), "Real"), vr);
+            }
+        }
+        assert_eq!(vr_of(&c, "mode", "Integer"), controller_vr::MODE);
+    }
+
+    #[test]
+    fn guids_are_read() {
+        for id in ["uuv_plant", "uuv_controller"] {
+            let g = host::guid_of(id).unwrap();
+            assert!(
+                g.starts_with('{') && g.ends_with('}') && g.len() == 38,
+                "{g}"
+            );
+        }
+    }
+
+    #[test]
+    fn direct_steps_match_the_closed_loop() {
+        // DirectPlant / DirectController replay the closed loop exactly when fed its inputs.
+        let rec = Recorded::paper(Mode::Ftdsmc, 200);
+        let mut p = DirectPlant::new(&PlantConfig::default(), H);
+        let mut c = DirectController::new(Mode::Ftdsmc, H);
+        for k in 0..200 {
+            let out = c.step(&rec.meas[k]);
+            assert_eq!(out.tau, rec.tau[k]);
+            let po = p.step(&rec.tau[k]);
+            if k + 1 < 200 {
+                assert_eq!(po.eta, rec.meas[k + 1].eta);
+                assert_eq!(po.eta_ddot, rec.meas[k + 1].eta_ddot);
+            }
+        }
+    }
+
+    /// Through the C ABI when the .so files are there (skipped otherwise: `cargo test` does
+    /// not build them in release mode).
+    #[test]
+    fn fmu_closed_loop_equals_the_library_when_built() {
+        let fmus = match Fmus::load() {
+            Ok(f) => f,
+            Err(e) => {
+                eprintln!("skipped: {e}");
+                return;
+            }
+        };
+        for mode in [Mode::Ftdsmc, Mode::Pd] {
+            let mut lp = FmuClosedLoop::new(&fmus, mode, 1.0).unwrap();
+            let a = lp.run(1000).unwrap();
+            let b = direct_closed_loop(mode, 1000);
+            for i in 0..5 {
+                assert!(
+                    (a[i] - b[i]).abs() <= 1e-12 * (1.0 + b[i].abs()),
+                    "{a:?} {b:?}"
+                );
+            }
+        }
+    }
+}
