@@ -1,0 +1,230 @@
+//! Issue 3: the packaged modelDescription.xml, parsed by the `fmi` importer, agrees with the
+//! adapters' `pub mod vr` tables (read from their source: the adapter rlibs cannot be linked
+//! here), with the harness's copies of them, and with the committed `modelDescription/`.
+
+use std::collections::BTreeMap;
+
+use fmi::fmi2::schema::ScalarVariableElement;
+use uuv_fmu_tests::{Fmu, controller, plant, workspace_root};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Ty {
+    Real,
+    Integer,
+    Boolean,
+}
+
+/// `pub mod vr { ... }` of an adapter's source: (type, CONST_NAME) -> value. Constants after a
+/// `/// Integer value references.` (or Boolean) doc line are of that type, the others Real.
+fn vr_table(src: &str) -> BTreeMap<(Ty, String), u32> {
+    let start = src.find("pub mod vr {").expect("pub mod vr");
+    let body = &src[start..];
+    let body = &body[..body.find("\n}").expect("end of mod vr")];
+    let mut ty = Ty::Real;
+    let mut out = BTreeMap::new();
+    for line in body.lines().map(str::trim) {
+        if line.starts_with("///") && line.contains("Integer value references") {
+            ty = Ty::Integer;
+        } else if line.starts_with("///") && line.contains("Boolean value references") {
+            ty = Ty::Boolean;
+        } else if let Some(rest) = line.strip_prefix("pub const ") {
+            let (name, rest) = rest.split_once(": u32 = ").expect("pub const X: u32 = N;");
+            let v: u32 = rest.trim_end_matches(';').parse().expect("integer literal");
+            assert!(
+                out.insert((ty, name.to_owned()), v).is_none(),
+                "duplicate {name}"
+            );
+        }
+    }
+    assert!(!out.is_empty());
+    out
+}
+
+fn adapter_table(krate: &str) -> BTreeMap<(Ty, String), u32> {
+    let path = workspace_root().join(krate).join("src/lib.rs");
+    vr_table(&std::fs::read_to_string(&path).unwrap())
+}
+
+macro_rules! harness_consts {
+    ($m:path; $($ty:ident $name:ident),* $(,)?) => {{
+        use $m as m;
+        vec![$(((Ty::$ty, stringify!($name).to_owned()), m::$name)),*]
+    }};
+}
+
+fn harness_plant() -> BTreeMap<(Ty, String), u32> {
+    harness_consts!(plant::vr;
+        Real TAU, Real TAU_EXT, Real ETA, Real NU, Real ETA_DOT, Real ETA_DDOT, Real TAU_D,
+        Real M, Real IY, Real IZ, Real ADDED_MASS, Real D_LIN, Real D_QUAD, Real W, Real B,
+        Real ZG, Real ZB, Real ETA_0, Real NU_0, Real DISTURBANCE_SCALE, Real MAX_STEP,
+        Boolean DISTURBANCE_ENABLED)
+    .into_iter()
+    .collect()
+}
+
+fn harness_controller() -> BTreeMap<(Ty, String), u32> {
+    harness_consts!(controller::vr;
+        Real ETA, Real ETA_DOT, Real ETA_DDOT, Real ETA_REF, Real ETA_REF_DOT, Real ETA_REF_DDOT,
+        Real TAU, Real E, Real S, Real ETA_D, Real K1, Real MU, Real VARSIGMA, Real LAMBDA,
+        Real GAMMA, Real K2, Real KS, Real KP, Real KD, Real W, Real NOMINAL_M, Real NOMINAL_IY,
+        Real NOMINAL_IZ, Real NOMINAL_ADDED_MASS, Real NOMINAL_D_LIN, Real NOMINAL_D_QUAD,
+        Real NOMINAL_W, Real NOMINAL_B, Real NOMINAL_ZG, Real NOMINAL_ZB, Real TAU_MAX,
+        Real LEVANT_L, Integer MODE, Integer REFERENCE, Integer RHO2_SOURCE,
+        Boolean SATURATION_ENABLED, Boolean PD_TRANSPOSE_JACOBIAN)
+    .into_iter()
+    .collect()
+}
+
+#[test]
+fn the_harness_copies_of_the_vr_tables_are_current() {
+    assert_eq!(
+        harness_plant(),
+        adapter_table("fmu-plant"),
+        "tests/src/lib.rs plant::vr"
+    );
+    assert_eq!(
+        harness_controller(),
+        adapter_table("fmu-controller"),
+        "tests/src/lib.rs controller::vr"
+    );
+    // The enumerations too.
+    let src = std::fs::read_to_string(workspace_root().join("fmu-controller/src/lib.rs")).unwrap();
+    for (name, v) in [
+        ("MODE_FTDSMC", controller::MODE_FTDSMC),
+        ("MODE_PD", controller::MODE_PD),
+        ("REFERENCE_PAPER", controller::REFERENCE_PAPER),
+        ("REFERENCE_EXTERNAL", controller::REFERENCE_EXTERNAL),
+    ] {
+        assert!(
+            src.contains(&format!("pub const {name}: i32 = {v};")),
+            "{name}"
+        );
+    }
+}
+
+/// "eta_ddot[3]" -> ("ETA_DDOT", Some(3)); "nominal.Iy" -> ("NOMINAL_IY", None).
+fn const_name(var: &str) -> (String, Option<u32>) {
+    let (base, index) = match var.strip_suffix(']').and_then(|v| v.rsplit_once('[')) {
+        Some((b, i)) => (b, Some(i.parse::<u32>().expect("index"))),
+        None => (var, None),
+    };
+    (base.replace('.', "_").to_uppercase(), index)
+}
+
+fn ty_of(e: &ScalarVariableElement) -> Ty {
+    match e {
+        ScalarVariableElement::Real(_) => Ty::Real,
+        ScalarVariableElement::Integer(_) => Ty::Integer,
+        ScalarVariableElement::Boolean(_) => Ty::Boolean,
+        other => panic!("unexpected variable type {other:?}"),
+    }
+}
+
+fn check(fmu: &Fmu, krate: &str, pairs: &[(&str, Ty, u32)]) {
+    let md = fmu.description();
+    let id = fmu.id();
+    assert_eq!(md.fmi_version, "2.0");
+    assert_eq!(md.co_simulation.as_ref().unwrap().model_identifier, id);
+    assert_eq!(md.model_name, id);
+    assert!(md.model_exchange.is_none(), "{id}: co-simulation only");
+
+    // The packaged XML is the committed one (same GUID, same variables).
+    let packaged =
+        std::fs::read_to_string(fmu.unpacked_dir().join("modelDescription.xml")).unwrap();
+    let committed =
+        std::fs::read_to_string(workspace_root().join(format!("modelDescription/{id}.xml")))
+            .unwrap();
+    assert!(
+        packaged == committed,
+        "{id}: the packaged modelDescription.xml differs from modelDescription/{id}.xml \
+         (stale FMU: run scripts/build-fmus)"
+    );
+    let guid = md.guid.as_str();
+    assert!(
+        guid.len() == 38 && guid.starts_with('{') && guid.ends_with('}'),
+        "{id}: GUID {guid}"
+    );
+    assert!(committed.contains(&format!("guid=\"{guid}\"")));
+
+    // Every variable's vr is what the adapter's vr module says; every constant is used;
+    // value references are dense from 0 per type.
+    let table = adapter_table(krate);
+    let mut used = BTreeMap::new();
+    let mut per_type: BTreeMap<Ty, Vec<u32>> = BTreeMap::new();
+    for v in md.get_model_variables() {
+        let ty = ty_of(&v.elem);
+        let (name, index) = const_name(&v.name);
+        let first = *table.get(&(ty, name.clone())).unwrap_or_else(|| {
+            panic!(
+                "{id}: {} ({ty:?}) has no constant {name} in {krate}'s vr",
+                v.name
+            )
+        });
+        let expected = first + index.map_or(0, |i| i - 1);
+        assert_eq!(v.value_reference, expected, "{id}: {} ({ty:?})", v.name);
+        used.insert((ty, name), ());
+        per_type.entry(ty).or_default().push(v.value_reference);
+    }
+    for k in table.keys() {
+        assert!(
+            used.contains_key(k),
+            "{id}: vr constant {k:?} has no variable"
+        );
+    }
+    for (ty, mut vrs) in per_type {
+        vrs.sort();
+        let n = vrs.len() as u32;
+        assert_eq!(
+            vrs,
+            (0..n).collect::<Vec<_>>(),
+            "{id}: {ty:?} vrs not dense"
+        );
+    }
+
+    // A few hard-coded pairs, through the importer's own lookup.
+    for (name, ty, vr) in pairs {
+        let v = md.model_variable_by_name(name).unwrap();
+        assert_eq!(
+            (ty_of(&v.elem), v.value_reference),
+            (*ty, *vr),
+            "{id}: {name}"
+        );
+        assert_eq!(fmu.vr(name), *vr);
+    }
+}
+
+#[test]
+fn plant_model_description_matches_the_adapter() {
+    check(
+        &Fmu::load(plant::ID),
+        "fmu-plant",
+        &[
+            ("tau[1]", Ty::Real, 0),
+            ("tau_ext[5]", Ty::Real, 9),
+            ("eta[1]", Ty::Real, 10),
+            ("eta_ddot[5]", Ty::Real, 29),
+            ("Iz", Ty::Real, 37),
+            ("eta_0[5]", Ty::Real, 61),
+            ("max_step", Ty::Real, 68),
+            ("disturbance_enabled", Ty::Boolean, 0),
+        ],
+    );
+}
+
+#[test]
+fn controller_model_description_matches_the_adapter() {
+    check(
+        &Fmu::load(controller::ID),
+        "fmu-controller",
+        &[
+            ("eta[1]", Ty::Real, 0),
+            ("tau[1]", Ty::Real, 30),
+            ("eta_d[5]", Ty::Real, 49),
+            ("nominal.Iy", Ty::Real, 89),
+            ("levant_L[5]", Ty::Real, 119),
+            ("mode", Ty::Integer, 0),
+            ("rho2_source", Ty::Integer, 2),
+            ("pd_transpose_jacobian", Ty::Boolean, 1),
+        ],
+    );
+}
