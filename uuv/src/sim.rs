@@ -73,6 +73,10 @@ pub struct ClosedLoop {
     pub tau_applied: Vector5,
     /// Index k of the next communication point.
     pub k: usize,
+    /// The time the slaves' states are at: t_(k-1) + h in floating point (0 at the start).
+    /// An FMU slave evaluates its outputs at this time, which can differ from k h by an
+    /// ulp; mirroring it keeps this loop bit-identical to the FMUs under any master.
+    pub t_state: f64,
 }
 
 impl ClosedLoop {
@@ -83,18 +87,20 @@ impl ClosedLoop {
             controller_state: config.controller.initial_state(),
             tau_applied: Vector5::zeros(),
             k: 0,
+            t_state: 0.0,
             config,
         })
     }
 
-    /// t_k = k h (computed, not accumulated).
+    /// The master's communication point t_k = k h (computed, not accumulated).
     pub fn time(&self) -> f64 {
         self.k as f64 * self.config.h
     }
 
-    /// Protocol steps 1-2 at t_k: plant outputs (with the held tau) and the controller's output.
+    /// Protocol steps 1-2 at t_k: plant outputs (with the held tau) and the controller's output,
+    /// evaluated at the slaves' own time `t_state` as an FMU does.
     pub fn sample(&self) -> Result<Sample, ModelError> {
-        let t = self.time();
+        let t = self.t_state;
         let plant = self
             .plant
             .outputs(t, &self.plant_state, &self.tau_applied)?;
@@ -115,7 +121,8 @@ impl ClosedLoop {
     /// Returns the sample of t_k.
     pub fn step(&mut self) -> Result<Sample, ModelError> {
         let sample = self.sample()?;
-        let (t, h) = (sample.t, self.config.h);
+        // The step runs from the master's t_k, like fmi2DoStep(t_k, h).
+        let (t, h) = (self.time(), self.config.h);
         self.tau_applied = sample.control.tau;
         self.plant
             .step(&mut self.plant_state, t, h, &self.tau_applied)?;
@@ -130,6 +137,7 @@ impl ClosedLoop {
             .controller
             .advance(&mut self.controller_state, &meas, &reference, h)?;
         self.k += 1;
+        self.t_state = t + h;
         Ok(sample)
     }
 }

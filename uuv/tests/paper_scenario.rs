@@ -102,6 +102,7 @@ fn runs_are_bit_identical_and_resumable() {
         second.controller_state = restored.controller_state;
         second.tau_applied = restored.tau_applied;
         second.k = restored.k;
+        second.t_state = restored.t_state;
         assert_eq!(restored, first);
         while second.k < config.steps() {
             samples.push(second.step().unwrap());
