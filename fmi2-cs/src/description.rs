@@ -17,6 +17,10 @@ pub enum Causality {
     Input,
     /// `causality="output" variability="continuous" initial="calculated"`: never settable.
     Output,
+    /// A constant: `causality="local" variability="constant" initial="exact"`, with a
+    /// start value. Readable in every state in which gets are allowed, never settable
+    /// (`fmi2Set*` answers `fmi2Error` naming it). Not part of `ModelStructure`.
+    Constant,
 }
 
 impl Causality {
@@ -25,6 +29,7 @@ impl Causality {
             Causality::Parameter => "parameter",
             Causality::Input => "input",
             Causality::Output => "output",
+            Causality::Constant => "local",
         }
     }
 }
@@ -190,6 +195,17 @@ macro_rules! common_builder_methods {
                     vr,
                     description,
                     Causality::Output,
+                    Self::empty_kind(),
+                ))
+            }
+            /// A constant (`causality="local" variability="constant" initial="exact"`); it
+            /// needs a `start`, which is its value for ever. Any `fmi2Set*` of it is an error.
+            pub fn constant(name: &str, vr: u32, description: &str) -> Self {
+                $t(Variable::new(
+                    name,
+                    vr,
+                    description,
+                    Causality::Constant,
                     Self::empty_kind(),
                 ))
             }
@@ -500,7 +516,7 @@ impl ModelDescriptionBuilder {
             vrs[v.var_type().index()].push(v.vr);
             let has_start = v.start_string().is_some();
             match v.causality {
-                Causality::Parameter | Causality::Input if !has_start => bad(format!(
+                Causality::Parameter | Causality::Input | Causality::Constant if !has_start => bad(format!(
                     "{} `{}` needs a start value",
                     v.causality.as_str(),
                     v.name
@@ -970,6 +986,91 @@ impl ModelDescription {
         s
     }
 
+    /// Like [`Self::to_markdown_table`], with each structured vector `x[1]..x[n]` (consecutive,
+    /// same causality and type) folded into one row `x[1..n]`: units listed once each, equal
+    /// start/min/max shown once and differing ones as a list, the descriptions' common part.
+    pub fn to_markdown_summary(&self) -> String {
+        fn split(name: &str) -> Option<(&str, &str)> {
+            let open = name.rfind('[')?;
+            let index = name.strip_suffix(']')?.get(open + 1..)?;
+            index.parse::<u32>().ok()?;
+            Some((&name[..open], index))
+        }
+        fn fold(values: Vec<&str>) -> String {
+            if values.iter().all(|v| *v == values[0]) {
+                values[0].to_owned()
+            } else {
+                format!("[{}]", values.join(", "))
+            }
+        }
+        let rows = self.rows();
+        let mut s = String::from(
+            "| Name | Causality | Type | Unit | Start | Min | Max | Description |\n|---|---|---|---|---|---|---|---|\n",
+        );
+        let mut i = 0;
+        while i < rows.len() {
+            let mut j = i + 1;
+            let base = split(&rows[i][0]).map(|(b, _)| b);
+            if base.is_some() {
+                while j < rows.len()
+                    && split(&rows[j][0]).map(|(b, _)| b) == base
+                    && rows[j][1] == rows[i][1]
+                    && rows[j][2] == rows[i][2]
+                {
+                    j += 1;
+                }
+            }
+            let group = &rows[i..j];
+            let row: [String; 8] = if group.len() == 1 {
+                group[0].clone()
+            } else {
+                let (first, last) = (
+                    split(&group[0][0]).unwrap().1,
+                    split(&group[j - i - 1][0]).unwrap().1,
+                );
+                let mut units: Vec<&str> = Vec::new();
+                for r in group {
+                    if !units.contains(&r[3].as_str()) {
+                        units.push(&r[3]);
+                    }
+                }
+                let column = |c: usize| fold(group.iter().map(|r| r[c].as_str()).collect());
+                let mut common = group[0][7].clone();
+                for r in &group[1..] {
+                    let n = common
+                        .chars()
+                        .zip(r[7].chars())
+                        .take_while(|(a, b)| a == b)
+                        .count();
+                    common = common.chars().take(n).collect();
+                }
+                let common = common.trim_end_matches([',', ' ', ';', ':']).to_owned();
+                [
+                    format!("{}[{first}..{last}]", base.unwrap()),
+                    group[0][1].clone(),
+                    group[0][2].clone(),
+                    units.join(", "),
+                    column(4),
+                    column(5),
+                    column(6),
+                    common,
+                ]
+            };
+            s.push('|');
+            for (k, c) in row.iter().enumerate() {
+                let c = c.replace('|', "\\|");
+                if k == 0 {
+                    s.push_str(&format!(" `{c}` |"));
+                } else {
+                    s.push_str(&format!(" {c} |"));
+                }
+            }
+            s.push('\n');
+            i = j;
+        }
+        s
+    }
+
     fn rows(&self) -> Vec<[String; 8]> {
         self.variables
             .iter()
@@ -1200,6 +1301,7 @@ mod xml {
             let real_like = matches!(v.kind, Kind::Real { .. });
             let (variability, initial) = match v.causality {
                 Causality::Parameter => ("fixed", Some("exact")),
+                Causality::Constant => ("constant", Some("exact")),
                 Causality::Input => (if real_like { "continuous" } else { "discrete" }, None),
                 Causality::Output => (
                     if real_like { "continuous" } else { "discrete" },

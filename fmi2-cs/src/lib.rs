@@ -55,20 +55,38 @@
 //! ## Behaviour (FMI 2.0 CS)
 //!
 //! * **State machine** (section 4.2.4): Instantiated, InitializationMode, StepComplete,
-//!   StepFailed, StepCanceled (never entered), Terminated, Error, Fatal. A call in a state
+//!   StepFailed, StepCanceled (never entered), Terminated, Error, Fatal (StepInProgress is
+//!   never entered either: no step is ever asynchronous). Which function is allowed in which
+//!   state is one table, `instance::allowed::TABLE`, unit-tested against a transcription of
+//!   the standard's table; every exported function takes its mask from it. A call in a state
 //!   the standard does not allow logs `"fmi2XXX: illegal call sequence (state ...)"` and
-//!   returns `fmi2Error`. **Argument and sequence errors are rejected without damaging the
-//!   instance** (as the Modelica Reference-FMUs do): the call changes nothing and the host
-//!   may go on. A model error in `do_step` (`StepError::Error`) moves the instance to
-//!   Error; a `StepError::Discard` to StepFailed (with `fmi2Terminated` = true and
-//!   `fmi2LastSuccessfulTime` = the last good time). An `initialize` error leaves the
-//!   instance in initialization mode. Only a panic makes the instance Fatal (then only
-//!   `fmi2FreeInstance` is accepted).
+//!   returns `fmi2Error`. Two deliberate extensions: `fmi2FreeInstance` and
+//!   `fmi2FreeFMUstate` are accepted in every state, Fatal included (releasing memory is
+//!   always safe, and a host cleaning up after `fmi2Fatal` must not leak).
+//! * **What an error does to the instance** ("the instance then behaves as the standard
+//!   says"). The standard (2.1.3) lets a master continue after `fmi2Error` only through
+//!   `fmi2Get*` (diagnostics), `fmi2SetFMUstate`, `fmi2Reset` or `fmi2FreeInstance`; it does
+//!   not oblige an FMU to refuse more. This layer distinguishes:
+//!   - *argument and call-sequence errors* (NULL pointers, unknown vrs, a constant, output
+//!     or fixed parameter set, NaN/inf, min/max, bad step arguments, a foreign FMU state,
+//!     an unknown log category, an illegal call): rejected **without damaging the
+//!     instance** (as the Modelica Reference-FMUs do): the call changes nothing, the state
+//!     stays what it was, so a master that follows the standard (gets, restore, reset)
+//!     and a lenient one that simply goes on both work;
+//!   - a *model error* in `do_step` (`StepError::Error`): the instance goes to Error
+//!     (only gets, FMU state, `fmi2Reset`, `fmi2FreeInstance`, `fmi2SetDebugLogging`);
+//!   - a *discard* (`StepError::Discard`, e.g. the plant at pitch ±90°): StepFailed with
+//!     `fmi2Terminated` = true and `fmi2LastSuccessfulTime` = the last good time; state and
+//!     outputs stay at the last good step (gets, status, `fmi2Terminate`, FMU state, reset);
+//!   - an `initialize` error at `fmi2ExitInitializationMode`: the instance stays in
+//!     initialization mode, so the host can correct the parameters and retry;
+//!   - a panic: Fatal (then only `fmi2FreeInstance` and `fmi2FreeFMUstate`).
 //! * **Checks** (each `fmi2Error` + a log message naming the call and the variable; arrays
 //!   are checked completely before anything is written): NULL arrays with `nvr > 0`,
 //!   unknown value references (value references are per type: an Integer vr passed to
-//!   `fmi2GetReal` is simply an unknown Real vr), setting an output, setting a parameter
-//!   after initialization, NaN/inf, values outside min/max (inclusive), `positive()`
+//!   `fmi2GetReal` is simply an unknown Real vr), setting an output, setting a constant
+//!   (`RealVar::constant` etc.: `causality="local" variability="constant"`), setting a
+//!   parameter after initialization, NaN/inf, values outside min/max (inclusive), `positive()`
 //!   violations. `fmi2Boolean`: any non-zero value is true.
 //! * **Time**: `fmi2DoStep` requires `h > 0` finite, `currentCommunicationPoint` equal to
 //!   the instance time within `1e-9 * max(1, |t|)`, and not stepping past a defined
@@ -84,16 +102,24 @@
 //!   `logStatusError`, `logStatusFatal`, `logAll` plus the model's. Errors, discards and
 //!   fatals are always logged; debug messages (`logEvents`) only when enabled. The host
 //!   logger is called with the format `"%s"` and the message as its argument.
-//! * **FMU state**: get/set/free/serialize/deserialize. The serialized form is
-//!   `b"FMI2CSst" | format version (u32 LE) | GUID | postcard payload`; deserialization
-//!   rejects truncated blobs, wrong magic, other versions, other GUIDs, trailing bytes and
-//!   payloads whose value counts do not match the model.
+//! * **FMU state**: get/set/free/serialize/deserialize. A state is plain data: machine
+//!   state, start/stop/current time, every variable value, the model's `State`, the status
+//!   flags; restoring it and stepping on is bit-identical to never having left. The
+//!   serialized form (format version [`STATE_FORMAT_VERSION`] = 2) is
+//!   `b"FMI2CSst" | version u32 LE | GUID length u32 LE | GUID | payload length u64 LE |
+//!   postcard payload | FNV-1a 64 of all preceding bytes (u64 LE)`; deserialization rejects
+//!   truncated blobs, wrong magic, other versions, other GUIDs (another FMU's state),
+//!   trailing bytes, any corrupted byte (checksum) and payloads whose value counts do not
+//!   match the model, each with `fmi2Error` and a message, leaving `*FMUstate` untouched.
 //! * **Test hook**: an instance named [`PANIC_ON_STEP_INSTANCE_NAME`]
 //!   (`__fmi2cs_panic_on_step__`) panics inside `fmi2DoStep`, so tests can prove that a
 //!   panic comes back as `fmi2Fatal` instead of unwinding into the host.
 
 pub mod abi;
 mod description;
+#[cfg(feature = "host")]
+pub mod host;
+pub mod generated;
 mod instance;
 mod resource;
 pub mod units;

@@ -620,21 +620,18 @@ mod tests {
     use super::*;
 
     #[test]
-    fn committed_model_description_is_current() {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../modelDescription/uuv_controller.xml"
-        );
-        let xml = UuvController::description().to_xml();
-        if std::env::var_os("UPDATE_MODEL_DESCRIPTION").is_some() {
-            std::fs::write(path, xml).unwrap();
-        }
-        let committed = std::fs::read_to_string(path).unwrap_or_default();
-        assert!(
-            committed == xml,
-            "modelDescription/uuv_controller.xml differs from the variable table: regenerate it \
-             with UPDATE_MODEL_DESCRIPTION=1 cargo test -p fmu-controller"
-        );
+    fn committed_model_description_and_readme_tables_are_current() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let description = UuvController::description();
+        let xml = root.join("modelDescription/uuv_controller.xml");
+        fmi2_cs::generated::check_file(&xml, description.to_xml()).unwrap();
+        let summary = description.to_markdown_summary();
+        fmi2_cs::generated::check_section(
+            &root.join("README.md"),
+            "uuv_controller variables",
+            &summary,
+        )
+        .unwrap();
     }
 
     #[test]

@@ -1,0 +1,70 @@
+//! Keeping generated files honest: the committed copies of a model description (and the
+//! README's variable tables) must equal what the code generates. A test calls these; with the
+//! environment variable `UPDATE_MODEL_DESCRIPTION` set it rewrites the files instead.
+
+use std::path::Path;
+
+const UPDATE: &str = "UPDATE_MODEL_DESCRIPTION";
+
+/// Checks that the file at `path` holds exactly `content` (or writes it when updating).
+pub fn check_file(path: &Path, content: &str) -> Result<(), String> {
+    if std::env::var_os(UPDATE).is_some() {
+        std::fs::write(path, content).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    let committed = std::fs::read_to_string(path).unwrap_or_default();
+    if committed == content {
+        Ok(())
+    } else {
+        Err(format!(
+            "{} differs from what the code generates: regenerate it with {UPDATE}=1 cargo test",
+            path.display()
+        ))
+    }
+}
+
+/// Checks that the text between the lines `<!-- BEGIN {marker} -->` and `<!-- END {marker} -->`
+/// of the file at `path` is exactly `content` (or replaces it when updating).
+pub fn check_section(path: &Path, marker: &str, content: &str) -> Result<(), String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let (begin, end) = (
+        format!("<!-- BEGIN {marker} -->\n"),
+        format!("<!-- END {marker} -->"),
+    );
+    let start = text
+        .find(&begin)
+        .ok_or(format!("{}: no line {begin}", path.display()))?
+        + begin.len();
+    let stop = start
+        + text[start..]
+            .find(&end)
+            .ok_or(format!("{}: no line {end}", path.display()))?;
+    if std::env::var_os(UPDATE).is_some() {
+        let updated = format!("{}{content}{}", &text[..start], &text[stop..]);
+        std::fs::write(path, updated).map_err(|e| format!("{}: {e}", path.display()))?;
+    } else if text[start..stop] != *content {
+        return Err(format!(
+            "{}: the section {marker} differs from what the code generates: regenerate it with \
+             {UPDATE}=1 cargo test",
+            path.display()
+        ));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn section_check_finds_drift() {
+        let dir = std::env::temp_dir().join(format!("fmi2cs-generated-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("doc.md");
+        std::fs::write(&path, "a\n<!-- BEGIN x -->\nold\n<!-- END x -->\nb\n").unwrap();
+        assert!(check_section(&path, "x", "old\n").is_ok());
+        assert!(check_section(&path, "x", "new\n").is_err());
+        assert!(check_section(&path, "y", "old\n").is_err());
+        assert!(check_file(&path, "something else").is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
