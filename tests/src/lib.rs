@@ -24,7 +24,8 @@
 //!   `scripts/build-fmus` writes them, whatever `CARGO_TARGET_DIR` is). [`fmu_path`]
 //!   panics with "run scripts/build-fmus" when the file is missing or older than any source
 //!   file of `fmu-plant/src`, `fmu-controller/src`, `fmi2-cs/src` or `uuv/src`
-//!   (`UUV_FMU_ALLOW_STALE=1` turns the staleness panic into a warning).
+//!   (`UUV_FMU_AUTOBUILD=1` runs `scripts/build-fmus` once instead; `UUV_FMU_ALLOW_STALE=1`
+//!   turns the staleness panic into a warning).
 //! * Each [`Fmu::load`] unpacks its own copy (own temporary directory, own dlopen'ed library,
 //!   so own globals). To test instances that share one library, instantiate twice from one
 //!   [`Fmu`] (it is a cheap `Clone`, `Send` and `Sync`).
@@ -287,13 +288,52 @@ pub fn check_fmu_fresh(fmu: &Path) -> Result<(), String> {
     Ok(())
 }
 
+/// Runs `scripts/build-fmus` once per process (later calls return the first result).
+/// Feasible from inside `cargo test`: cargo releases the build-directory lock while the test
+/// binaries run (checked), and the inner build uses the same `CARGO_TARGET_DIR`.
+pub fn build_fmus_once() -> Result<(), String> {
+    static RESULT: std::sync::OnceLock<Result<(), String>> = std::sync::OnceLock::new();
+    RESULT
+        .get_or_init(|| {
+            let script = workspace_root().join("scripts/build-fmus");
+            eprintln!("running {} (UUV_FMU_AUTOBUILD is set)", script.display());
+            let out = std::process::Command::new(&script)
+                .current_dir(workspace_root())
+                .output()
+                .map_err(|e| format!("{}: {e}", script.display()))?;
+            if out.status.success() {
+                Ok(())
+            } else {
+                Err(format!(
+                    "{} failed ({}):\n{}",
+                    script.display(),
+                    out.status,
+                    String::from_utf8_lossy(&out.stderr)
+                ))
+            }
+        })
+        .clone()
+}
+
+fn env_flag(name: &str) -> bool {
+    std::env::var_os(name).is_some_and(|v| !v.is_empty() && v != "0")
+}
+
 /// The path of the packaged `<id>.fmu`; panics with "run scripts/build-fmus" if it is
-/// missing or stale (see [`check_fmu_fresh`]; `UUV_FMU_ALLOW_STALE=1` only warns when stale).
+/// missing or stale (see [`check_fmu_fresh`]). `UUV_FMU_AUTOBUILD=1`: run
+/// `scripts/build-fmus` first in that case (once per test process). `UUV_FMU_ALLOW_STALE=1`:
+/// only warn when the file exists but is stale.
 pub fn fmu_path(id: &str) -> PathBuf {
     let path = fmu_dir().join(format!("{id}.fmu"));
-    if let Err(msg) = check_fmu_fresh(&path) {
-        let allow = std::env::var_os("UUV_FMU_ALLOW_STALE").is_some_and(|v| v != "0");
-        if allow && path.exists() {
+    let mut fresh = check_fmu_fresh(&path);
+    if fresh.is_err() && env_flag("UUV_FMU_AUTOBUILD") {
+        if let Err(e) = build_fmus_once() {
+            panic!("{e}");
+        }
+        fresh = check_fmu_fresh(&path);
+    }
+    if let Err(msg) = fresh {
+        if env_flag("UUV_FMU_ALLOW_STALE") && path.exists() {
             eprintln!("warning: {msg} (UUV_FMU_ALLOW_STALE is set: testing it anyway)");
         } else {
             panic!("{msg}");
@@ -669,6 +709,24 @@ pub struct InstantiateArgs {
     pub logging_on: bool,
 }
 
+/// An `fmi2FMUstate` handle (opaque; NULL = "allocate a new one" for get/deserialize).
+/// Construct arbitrary handles with `FmuState(ptr)` to test how the FMU rejects them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FmuState(pub sys::fmi2FMUstate);
+
+impl FmuState {
+    pub const NULL: FmuState = FmuState(std::ptr::null_mut());
+    pub fn is_null(&self) -> bool {
+        self.0.is_null()
+    }
+}
+
+impl Default for FmuState {
+    fn default() -> Self {
+        Self::NULL
+    }
+}
+
 // ---- an instance ------------------------------------------------------------------------
 
 /// One FMU instance over the raw C ABI, with its captured log. `fmi2FreeInstance` on drop.
@@ -1002,29 +1060,29 @@ impl Instance {
         (s, v != 0)
     }
 
-    // -- FMU state (raw handles: the caller frees them with free_fmu_state) --
+    // -- FMU state (opaque handles: the caller frees them with free_fmu_state) --
 
     /// `fmi2GetFMUstate`: a new state when `*state` is NULL, else updates it.
-    pub fn get_fmu_state(&self, state: &mut sys::fmi2FMUstate) -> Status {
+    pub fn get_fmu_state(&self, state: &mut FmuState) -> Status {
         // SAFETY: valid component and out pointer.
-        unsafe { self.binding().fmi2GetFMUstate(self.c, state) }
+        unsafe { self.binding().fmi2GetFMUstate(self.c, &mut state.0) }
     }
-    pub fn set_fmu_state(&self, state: sys::fmi2FMUstate) -> Status {
+    pub fn set_fmu_state(&self, state: FmuState) -> Status {
         // SAFETY: valid component; the FMU checks the state handle.
-        unsafe { self.binding().fmi2SetFMUstate(self.c, state) }
+        unsafe { self.binding().fmi2SetFMUstate(self.c, state.0) }
     }
     /// `fmi2FreeFMUstate` (sets `*state` to NULL).
-    pub fn free_fmu_state(&self, state: &mut sys::fmi2FMUstate) -> Status {
+    pub fn free_fmu_state(&self, state: &mut FmuState) -> Status {
         // SAFETY: valid component and pointer.
-        unsafe { self.binding().fmi2FreeFMUstate(self.c, state) }
+        unsafe { self.binding().fmi2FreeFMUstate(self.c, &mut state.0) }
     }
     /// `fmi2SerializedFMUstateSize` + `fmi2SerializeFMUstate`.
-    pub fn serialize_fmu_state(&self, state: sys::fmi2FMUstate) -> Result<Vec<u8>, Status> {
+    pub fn serialize_fmu_state(&self, state: FmuState) -> Result<Vec<u8>, Status> {
         let mut size = 0usize;
         // SAFETY: valid component and out pointer.
         let s = unsafe {
             self.binding()
-                .fmi2SerializedFMUstateSize(self.c, state, &mut size)
+                .fmi2SerializedFMUstateSize(self.c, state.0, &mut size)
         };
         if s != OK {
             return Err(s);
@@ -1034,7 +1092,7 @@ impl Instance {
         let s = unsafe {
             self.binding().fmi2SerializeFMUstate(
                 self.c,
-                state,
+                state.0,
                 buf.as_mut_ptr() as *mut sys::fmi2Byte,
                 size,
             )
@@ -1045,14 +1103,14 @@ impl Instance {
         Ok(buf)
     }
     /// `fmi2DeSerializeFMUstate` into `*state` (a new state when NULL).
-    pub fn deserialize_fmu_state(&self, bytes: &[u8], state: &mut sys::fmi2FMUstate) -> Status {
+    pub fn deserialize_fmu_state(&self, bytes: &[u8], state: &mut FmuState) -> Status {
         // SAFETY: valid component, buffer of bytes.len() bytes, out pointer.
         unsafe {
             self.binding().fmi2DeSerializeFMUstate(
                 self.c,
                 bytes.as_ptr() as *const sys::fmi2Byte,
                 bytes.len(),
-                state,
+                &mut state.0,
             )
         }
     }
@@ -1129,13 +1187,18 @@ fn v5(x: &[f64]) -> Vector5 {
 }
 
 /// The closed loop of `docs/ARCHITECTURE.md` (Gauss-Seidel, controller first) over two
-/// initialized slaves. `t_k = k h` is computed, not accumulated, as in `uuv::sim`.
+/// initialized slaves. The master passes `currentCommunicationPoint = t_k = k h` (computed,
+/// not accumulated); samples are stamped with the slaves' own time `t_state` = fl(t_(k-1) + h)
+/// (the time an FMU evaluates its outputs at), exactly like `uuv::sim::ClosedLoop`.
 pub struct ClosedLoop<P, C> {
     pub plant: P,
     pub controller: C,
     pub h: f64,
     /// Index of the next communication point.
     pub k: usize,
+    /// The slaves' time: 0 at the start, then t_k + h after a step (restore it with `k` when
+    /// rewinding through FMU states).
+    pub t_state: f64,
 }
 
 impl<P: CsSlave, C: CsSlave> ClosedLoop<P, C> {
@@ -1145,9 +1208,11 @@ impl<P: CsSlave, C: CsSlave> ClosedLoop<P, C> {
             controller,
             h,
             k: 0,
+            t_state: 0.0,
         }
     }
 
+    /// The master's communication point t_k = k h.
     pub fn time(&self) -> f64 {
         self.k as f64 * self.h
     }
@@ -1155,7 +1220,7 @@ impl<P: CsSlave, C: CsSlave> ClosedLoop<P, C> {
     /// Protocol steps 1-2 at t_k: read the plant outputs, set the controller's inputs, read
     /// the controller's outputs. Err: which call failed and its status.
     pub fn sample(&mut self) -> Result<Sample, (String, Status)> {
-        let t = self.time();
+        let t = self.t_state;
         let mut p = [0.0; 25];
         check(
             self.plant.get_reals(&PLANT_OUTPUTS, &mut p),
@@ -1198,7 +1263,7 @@ impl<P: CsSlave, C: CsSlave> ClosedLoop<P, C> {
     /// One communication step (protocol steps 1-4); returns the sample of t_k.
     pub fn step(&mut self) -> Result<Sample, (String, Status)> {
         let sample = self.sample()?;
-        let t = sample.t;
+        let t = self.time();
         let tau: [f64; 5] = sample.control.tau.into();
         check(
             self.plant.set_reals(&PLANT_TAU, &tau),
@@ -1208,6 +1273,7 @@ impl<P: CsSlave, C: CsSlave> ClosedLoop<P, C> {
         check(self.plant.step(t, self.h), "plant fmi2DoStep", t)?;
         check(self.controller.step(t, self.h), "controller fmi2DoStep", t)?;
         self.k += 1;
+        self.t_state = t + self.h;
         Ok(sample)
     }
 

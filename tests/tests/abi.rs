@@ -6,8 +6,8 @@ use uuv::Vector5;
 use uuv::control::Measurement;
 use uuv::sim::{Sample, SimConfig, simulate};
 use uuv_fmu_tests::{
-    ClosedLoop, DISCARD, ERROR, FATAL, FMI2_CS_FUNCTIONS, Fmu, Instance, OK,
-    PANIC_ON_STEP_INSTANCE_NAME, controller, diff_runs, plant, status_name,
+    ClosedLoop, DISCARD, ERROR, FATAL, FMI2_CS_FUNCTIONS, Fmu, FmuState, Instance, OK,
+    PANIC_ON_STEP_INSTANCE_NAME, controller, diff_runs, paper_instances, plant, status_name,
 };
 
 fn both() -> [Fmu; 2] {
@@ -346,4 +346,45 @@ fn version_and_types_platform() {
         assert_eq!(v.to_str().unwrap(), "2.0");
         assert_eq!(tp.to_str().unwrap(), "default");
     }
+}
+
+#[test]
+fn fmu_state_round_trip_through_the_harness() {
+    let [p, c] = both();
+    let (pi, ci) = paper_instances(&p, &c, controller::MODE_FTDSMC, "-state");
+    let mut lp = ClosedLoop::new(pi, ci, 1e-3);
+    lp.run(499).unwrap();
+    let (mut sp, mut sc) = (FmuState::NULL, FmuState::NULL);
+    assert_eq!(lp.plant.get_fmu_state(&mut sp), OK);
+    assert_eq!(lp.controller.get_fmu_state(&mut sc), OK);
+    assert!(!sp.is_null() && !sc.is_null());
+    let (k, t_state) = (lp.k, lp.t_state);
+    let first = lp.run(500).unwrap();
+
+    // Restore the in-memory states and replay.
+    assert_eq!(lp.plant.set_fmu_state(sp), OK);
+    assert_eq!(lp.controller.set_fmu_state(sc), OK);
+    (lp.k, lp.t_state) = (k, t_state);
+    let again = lp.run(500).unwrap();
+    assert_eq!(diff_runs(&first, &again).unequal(), 0);
+
+    // Serialize, free, deserialize into new handles, restore, replay.
+    let bp = lp.plant.serialize_fmu_state(sp).unwrap();
+    let bc = lp.controller.serialize_fmu_state(sc).unwrap();
+    assert_eq!(lp.plant.free_fmu_state(&mut sp), OK);
+    assert_eq!(lp.controller.free_fmu_state(&mut sc), OK);
+    assert!(sp.is_null() && sc.is_null());
+    let (mut dp, mut dc) = (FmuState::NULL, FmuState::NULL);
+    assert_eq!(lp.plant.deserialize_fmu_state(&bp, &mut dp), OK);
+    assert_eq!(lp.controller.deserialize_fmu_state(&bc, &mut dc), OK);
+    assert_eq!(lp.plant.set_fmu_state(dp), OK);
+    assert_eq!(lp.controller.set_fmu_state(dc), OK);
+    (lp.k, lp.t_state) = (k, t_state);
+    let third = lp.run(500).unwrap();
+    assert_eq!(diff_runs(&first, &third).unequal(), 0);
+    // A plant blob is not a controller state.
+    let mut x = FmuState::NULL;
+    assert_eq!(lp.controller.deserialize_fmu_state(&bp, &mut x), ERROR);
+    assert_eq!(lp.plant.free_fmu_state(&mut dp), OK);
+    assert_eq!(lp.controller.free_fmu_state(&mut dc), OK);
 }

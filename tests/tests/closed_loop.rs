@@ -6,9 +6,6 @@ use std::time::Instant;
 
 use fmi::fmi2::instance::{Common, InstanceCS};
 use fmi::traits::FmiInstance;
-use uuv::Vector5;
-use uuv::control::Measurement;
-use uuv::plant::Plant;
 use uuv::sim::{Sample, SimConfig, SimResult, simulate};
 use uuv_fmu_tests::{
     ClosedLoop, Fmu, OK, controller, diff_runs, paper_instances, plant, status_of,
@@ -68,50 +65,6 @@ fn run_importer(mode: i32, cfg: &SimConfig) -> Vec<Sample> {
         .unwrap_or_else(|(what, _)| panic!("{what}"))
 }
 
-/// `uuv::sim::simulate`'s loop, except that the outputs at t_k are evaluated at the time the
-/// FMUs hold after their last step, fl(t_{k-1} + h) (fmi2-cs sets the instance time to
-/// `currentCommunicationPoint + communicationStepSize`), instead of t_k = k h. The steps
-/// themselves use the host's t_k, as the FMUs do.
-fn simulate_with_fmu_time(cfg: &SimConfig) -> Vec<Sample> {
-    let plant = Plant::new(&cfg.plant).unwrap();
-    let (mut x, mut cs, mut tau) = (
-        cfg.initial,
-        cfg.controller.initial_state(),
-        Vector5::zeros(),
-    );
-    let n = cfg.steps();
-    let mut t_fmu = 0.0;
-    let mut samples = Vec::with_capacity(n + 1);
-    for k in 0..=n {
-        let t = k as f64 * cfg.h;
-        let p = plant.outputs(t_fmu, &x, &tau).unwrap();
-        let meas = Measurement {
-            eta: p.eta,
-            eta_dot: p.eta_dot,
-            eta_ddot: p.eta_ddot,
-        };
-        let c = cfg
-            .controller
-            .output(&cs, &meas, &cfg.reference.sample(t_fmu))
-            .unwrap();
-        samples.push(Sample {
-            t,
-            plant: p,
-            control: c,
-        });
-        if k == n {
-            break;
-        }
-        tau = c.tau;
-        plant.step(&mut x, t, cfg.h, &tau).unwrap();
-        cfg.controller
-            .advance(&mut cs, &meas, &cfg.reference.sample(t), cfg.h)
-            .unwrap();
-        t_fmu = t + cfg.h;
-    }
-    samples
-}
-
 /// Prints the differences; returns the fields beyond [`TOL`].
 fn compare(label: &str, abi: &[Sample], lib: &SimResult) -> Vec<String> {
     assert_eq!(
@@ -162,24 +115,27 @@ fn runs() -> Runs {
     }
 }
 
-/// The ABI run is bit for bit the library's math: every recorded value equals the plain-Rust
-/// loop evaluated at the FMUs' own time (see `simulate_with_fmu_time`). The paper's claims
-/// hold on the series recorded through the ABI.
+/// The issue-3 contract: the ABI runs equal `uuv::sim::simulate` within 1e-12 (absolute) in
+/// every recorded eta, tau, e, s (and eta_d, eta_dot, eta_ddot); in fact bit for bit (this
+/// needs `uuv::sim` to evaluate the outputs at the slaves' own time fl(t_(k-1) + h), as the
+/// FMUs do: before that change tau differed by 3.3e-12). The paper's claims hold on the
+/// series recorded through the ABI.
 #[test]
-fn abi_runs_are_bit_identical_to_the_library_math_and_meet_the_paper_claims() {
+fn abi_runs_equal_uuv_sim_simulate_and_meet_the_paper_claims() {
     let r = runs();
-    for (label, abi, cfg) in [
-        ("FTDSMC", &r.ft_abi, &r.ft_cfg),
-        ("PD", &r.pd_abi, &r.pd_cfg),
-    ] {
-        let d = diff_runs(abi, &simulate_with_fmu_time(cfg));
-        eprintln!(
-            "{label}: ABI vs the library loop at the FMUs' time: max |diff| {:e}, {} entries differ",
-            d.max_abs(),
-            d.unequal()
-        );
+    let ft_lib = simulate(&r.ft_cfg).unwrap();
+    let pd_lib = simulate(&r.pd_cfg).unwrap();
+    let mut beyond = compare("FTDSMC", &r.ft_abi, &ft_lib);
+    beyond.extend(compare("PD", &r.pd_abi, &pd_lib));
+    assert!(
+        beyond.is_empty(),
+        "ABI vs uuv::sim::simulate beyond {TOL:e}: {beyond:?}"
+    );
+    for (label, abi, lib) in [("FTDSMC", &r.ft_abi, &ft_lib), ("PD", &r.pd_abi, &pd_lib)] {
+        let d = diff_runs(abi, &lib.samples);
         assert_eq!(d.unequal(), 0, "{label}: not bit-identical: {:?}", d.fields);
     }
+
     let ft = late_rms(&r.ft_abi);
     let pd = late_rms(&r.pd_abi);
     eprintln!("late RMS through the ABI: FTDSMC {ft:?}, PD {pd:?}");
@@ -196,30 +152,8 @@ fn abi_runs_are_bit_identical_to_the_library_math_and_meet_the_paper_claims() {
             ft[i]
         );
     }
-}
-
-/// The issue-3 contract: the ABI run equals `uuv::sim::simulate` within 1e-12 (absolute) in
-/// every recorded eta, tau, e, s (and eta_d, eta_dot, eta_ddot).
-///
-/// Known to FAIL (tau by ~3e-12 in the FTDSMC run): `uuv::sim` evaluates the outputs of
-/// sample k at t_k = k h, but fmi2-cs sets the instance time after `fmi2DoStep(t_k, h)` to
-/// fl(t_k + h), which differs from k h by an ulp in about half the steps; the disturbance
-/// (plant `tau_d`) and the reference (controller `eta_d`) in the outputs are evaluated at that
-/// time. The test above shows that this is the only difference (bit-identical otherwise).
-#[test]
-fn abi_runs_equal_uuv_sim_simulate_within_1e_12() {
-    let r = runs();
-    let ft_lib = simulate(&r.ft_cfg).unwrap();
-    let pd_lib = simulate(&r.pd_cfg).unwrap();
-    let ft_ok = compare("FTDSMC", &r.ft_abi, &ft_lib);
-    let pd_ok = compare("PD", &r.pd_abi, &pd_lib);
-    assert!(
-        ft_ok.is_empty() && pd_ok.is_empty(),
-        "ABI vs uuv::sim::simulate beyond {TOL:e}: {ft_ok:?} {pd_ok:?}\n(cause: the FMUs evaluate \
-         the outputs of t_(k+1) at fl(t_k + h), uuv::sim at (k+1) h: see the doc comment)"
-    );
-    assert_eq!(late_rms(&r.ft_abi), ft_lib.metrics().late_rms);
-    assert_eq!(late_rms(&r.pd_abi), pd_lib.metrics().late_rms);
+    assert_eq!(ft, ft_lib.metrics().late_rms);
+    assert_eq!(pd, pd_lib.metrics().late_rms);
 }
 
 #[test]
@@ -229,7 +163,7 @@ fn the_importers_own_instances_give_the_same_run() {
         (controller::MODE_PD, SimConfig::paper_pd(), "PD"),
     ] {
         let via_importer = run_importer(mode, &cfg);
-        let d = diff_runs(&via_importer, &simulate_with_fmu_time(&cfg));
+        let d = diff_runs(&via_importer, &simulate(&cfg).unwrap().samples);
         assert_eq!(
             d.unequal(),
             0,
