@@ -211,8 +211,9 @@ impl DirectPlant {
             .step(&mut self.x, t, self.h, tau)
             .expect("plant step");
         self.k += 1;
+        // The FMU's own time after fmi2DoStep(t, h) is fl(t + h).
         self.plant
-            .outputs(self.k as f64 * self.h, &self.x, tau)
+            .outputs(t + self.h, &self.x, tau)
             .expect("plant outputs")
     }
 }
@@ -260,6 +261,8 @@ pub struct DirectController {
     pub reference: PaperReference,
     pub k: u64,
     pub h: f64,
+    /// The FMU's own time: fl(t_(k-1) + h), 0 at the start (outputs are evaluated there).
+    pub t_state: f64,
 }
 
 impl DirectController {
@@ -271,13 +274,14 @@ impl DirectController {
             reference: config.reference,
             k: 0,
             h,
+            t_state: 0.0,
         }
     }
 
     #[inline]
     pub fn step(&mut self, meas: &Measurement) -> ControlOutput {
         let t = self.k as f64 * self.h;
-        let r = self.reference.sample(t);
+        let r = self.reference.sample(self.t_state);
         let out = self
             .controller
             .output(&self.state, meas, &r)
@@ -287,6 +291,7 @@ impl DirectController {
             .advance(&mut self.state, meas, &r, self.h)
             .expect("controller advance");
         self.k += 1;
+        self.t_state = t + self.h;
         out
     }
 }
