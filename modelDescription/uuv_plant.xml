@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="uuv_plant" guid="{d82e8fa0-8d0b-58c3-8d97-35ebaaa8a833}" description="5-DOF unmanned underwater vehicle (eqs. 1-2 of the FTDSMC paper; BlueROV2 Heavy defaults) under the paper's ocean disturbance, integrated with classical RK4" author="uuv-fmu" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="uuv_plant" guid="{ecb844f8-9c07-5729-a170-9c6a6df62d42}" description="5-DOF unmanned underwater vehicle (eqs. 1-2 of the FTDSMC paper; BlueROV2 Heavy defaults) under the paper's ocean disturbance, integrated with classical RK4" author="uuv-fmu" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="uuv_plant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -173,49 +173,49 @@
       <Real unit="kg.m2" start="0.37" min="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="added_mass[1]" valueReference="38" description="Added mass magnitude (|X_udot|, |Y_vdot|, |Z_wdot|, |M_qdot|, |N_rdot|), surge/x" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="6.36"/>
+      <Real unit="kg" start="6.36" min="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="added_mass[2]" valueReference="39" description="Added mass magnitude (|X_udot|, |Y_vdot|, |Z_wdot|, |M_qdot|, |N_rdot|), sway/y" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="7.12"/>
+      <Real unit="kg" start="7.12" min="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="added_mass[3]" valueReference="40" description="Added mass magnitude (|X_udot|, |Y_vdot|, |Z_wdot|, |M_qdot|, |N_rdot|), heave/z" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="18.68"/>
+      <Real unit="kg" start="18.68" min="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="added_mass[4]" valueReference="41" description="Added mass magnitude (|X_udot|, |Y_vdot|, |Z_wdot|, |M_qdot|, |N_rdot|), pitch/theta" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" start="0.135"/>
+      <Real unit="kg.m2" start="0.135" min="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="added_mass[5]" valueReference="42" description="Added mass magnitude (|X_udot|, |Y_vdot|, |Z_wdot|, |M_qdot|, |N_rdot|), yaw/psi" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" start="0.222"/>
+      <Real unit="kg.m2" start="0.222" min="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="d_lin[1]" valueReference="43" description="Linear damping coefficient, surge/x" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.s/m" start="13.7"/>
+      <Real unit="N.s/m" start="13.7" min="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="d_lin[2]" valueReference="44" description="Linear damping coefficient, sway/y" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.s/m" start="0.0"/>
+      <Real unit="N.s/m" start="0.0" min="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="d_lin[3]" valueReference="45" description="Linear damping coefficient, heave/z" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.s/m" start="33.0"/>
+      <Real unit="N.s/m" start="33.0" min="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="d_lin[4]" valueReference="46" description="Linear damping coefficient, pitch/theta" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" start="0.8"/>
+      <Real unit="N.m.s/rad" start="0.8" min="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="d_lin[5]" valueReference="47" description="Linear damping coefficient, yaw/psi" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" start="0.0"/>
+      <Real unit="N.m.s/rad" start="0.0" min="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="d_quad[1]" valueReference="48" description="Quadratic damping coefficient, surge/x" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.s2/m2" start="141.0"/>
+      <Real unit="N.s2/m2" start="141.0" min="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="d_quad[2]" valueReference="49" description="Quadratic damping coefficient, sway/y" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.s2/m2" start="217.0"/>
+      <Real unit="N.s2/m2" start="217.0" min="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="d_quad[3]" valueReference="50" description="Quadratic damping coefficient, heave/z" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.s2/m2" start="190.0"/>
+      <Real unit="N.s2/m2" start="190.0" min="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="d_quad[4]" valueReference="51" description="Quadratic damping coefficient, pitch/theta" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s2/rad2" start="0.47"/>
+      <Real unit="N.m.s2/rad2" start="0.47" min="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="d_quad[5]" valueReference="52" description="Quadratic damping coefficient, yaw/psi" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s2/rad2" start="1.5"/>
+      <Real unit="N.m.s2/rad2" start="1.5" min="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="W" valueReference="53" description="Weight m g" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" start="132.57" min="0.0"/>

@@ -516,11 +516,9 @@ impl ModelDescriptionBuilder {
             vrs[v.var_type().index()].push(v.vr);
             let has_start = v.start_string().is_some();
             match v.causality {
-                Causality::Parameter | Causality::Input | Causality::Constant if !has_start => bad(format!(
-                    "{} `{}` needs a start value",
-                    v.causality.as_str(),
-                    v.name
-                )),
+                Causality::Parameter | Causality::Input | Causality::Constant if !has_start => bad(
+                    format!("{} `{}` needs a start value", v.causality.as_str(), v.name),
+                ),
                 Causality::Output if has_start => bad(format!(
                     "output `{}` must not have a start value (initial=\"calculated\")",
                     v.name

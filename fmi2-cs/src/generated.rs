@@ -4,7 +4,17 @@
 
 use std::path::Path;
 
+use crate::ModelDescription;
+
 const UPDATE: &str = "UPDATE_MODEL_DESCRIPTION";
+
+/// Writes what an FMU archive carries besides its binary: `modelDescription.xml` and the
+/// documentation page `index.html`, into `dir`.
+pub fn write_fmu_files(description: &ModelDescription, dir: &Path) -> std::io::Result<()> {
+    std::fs::create_dir_all(dir)?;
+    std::fs::write(dir.join("modelDescription.xml"), description.to_xml())?;
+    std::fs::write(dir.join("index.html"), description.to_html())
+}
 
 /// Checks that the file at `path` holds exactly `content` (or writes it when updating).
 pub fn check_file(path: &Path, content: &str) -> Result<(), String> {

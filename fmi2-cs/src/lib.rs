@@ -117,13 +117,14 @@
 
 pub mod abi;
 mod description;
+pub mod generated;
 #[cfg(feature = "host")]
 pub mod host;
-pub mod generated;
 mod instance;
 mod resource;
 pub mod units;
 mod values;
+mod vector;
 
 /// The raw FMI 2.0 types and function-pointer types (`fmi_sys::fmi2`), so FMU crates need
 /// no direct fmi-sys dependency.

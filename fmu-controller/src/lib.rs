@@ -9,12 +9,12 @@ use fmi2_cs::{
     BaseUnit, BooleanVar, Fmi2Model, IntegerVar, ModelDescription, RealVar, StepError, Values,
 };
 use serde::{Deserialize, Serialize};
-use uuv::Vector5;
 use uuv::control::{
     Controller, ControllerState, Ftdsmc, FtdsmcGains, Levant, Measurement, Pd, PdGains, Rho2Source,
 };
 use uuv::scenario::{PaperReference, ReferenceSample};
 use uuv::vehicle::VehicleParams;
+use uuv::{AXIS_LABELS, Vector5, axis_unit};
 
 /// Value references (dense from 0 per type); a 5-vector `x[1..5]` takes `X .. X + 5`.
 pub mod vr {
@@ -66,51 +66,34 @@ pub const MODE_PD: i32 = 2;
 pub const REFERENCE_PAPER: i32 = 1;
 pub const REFERENCE_EXTERNAL: i32 = 2;
 
-const AXES: [&str; 5] = ["surge/x", "sway/y", "heave/z", "pitch/theta", "yaw/psi"];
-
-fn per_axis(lin: &'static str, ang: &'static str) -> [&'static str; 5] {
-    [lin, lin, lin, ang, ang]
+/// `what, surge/x` etc.: the description of entry `i` of a vector.
+fn on_axis(what: &str, i: usize) -> String {
+    format!("{what}, {}", AXIS_LABELS[i])
 }
 
-/// Declares the Real 5-vector `name[1..5]` at `first .. first + 5`, `make` building each entry
-/// from (name, vr, description, axis index).
-fn vector5(
-    mut b: fmi2_cs::ModelDescriptionBuilder,
-    name: &str,
-    first: u32,
-    what: &str,
-    units: [&str; 5],
-    make: impl Fn(&str, u32, &str, usize) -> RealVar,
-) -> fmi2_cs::ModelDescriptionBuilder {
-    for (i, unit) in units.iter().enumerate() {
-        let n = format!("{name}[{}]", i + 1);
-        let d = format!("{what}, {}", AXES[i]);
-        let var = make(&n, first + i as u32, &d, i);
-        b = b.real(if unit.is_empty() { var } else { var.unit(unit) });
-    }
-    b
-}
+type UnitOf = fn(usize) -> &'static str;
 
 static DESCRIPTION: LazyLock<ModelDescription> = LazyLock::new(|| {
     let ft = FtdsmcGains::default();
     let pd = PdGains::default();
     let nominal = VehicleParams::bluerov2_heavy();
     let lev = Levant::default();
-    let pose = per_axis("m", "rad");
-    let rate = per_axis("m/s", "rad/s");
-    let accel = per_axis("m/s2", "rad/s2");
-    let force = per_axis("N", "N.m");
-    let none = [""; 5];
-    let input = |n: &str, v: u32, d: &str, _: usize| RealVar::input(n, v, d).start(0.0);
-    let gain = |starts: Vector5| {
-        move |n: &str, v: u32, d: &str, i: usize| {
-            RealVar::parameter(n, v, d).start(starts[i]).min(0.0)
+    let pose: UnitOf = |i| axis_unit(i, "m", "rad");
+    let rate: UnitOf = |i| axis_unit(i, "m/s", "rad/s");
+    let accel: UnitOf = |i| axis_unit(i, "m/s2", "rad/s2");
+    let force: UnitOf = |i| axis_unit(i, "N", "N.m");
+    let per_second: UnitOf = |_| "1/s";
+    let input = |what: &'static str, unit: UnitOf| {
+        move |i, n: &str, v| {
+            RealVar::input(n, v, &on_axis(what, i))
+                .unit(unit(i))
+                .start(0.0)
         }
     };
     let range = |first: u32| first..first + 5;
     let measured: Vec<u32> = range(vr::ETA).chain(range(vr::ETA_DOT)).collect();
     let reference: Vec<u32> = range(vr::ETA_REF).chain(range(vr::ETA_REF_DOT)).collect();
-    // Structural dependencies (union over mode, reference and rho2 source).
+    // Structural dependencies (the union over mode, reference and rho2 source).
     let tau_deps: Vec<u32> = measured.iter().chain(&reference).copied().collect();
     let e_deps: Vec<u32> = range(vr::ETA).chain(range(vr::ETA_REF)).collect();
     let s_deps: Vec<u32> = tau_deps
@@ -119,11 +102,36 @@ static DESCRIPTION: LazyLock<ModelDescription> = LazyLock::new(|| {
         .chain(range(vr::ETA_DDOT))
         .collect();
     let eta_d_deps: Vec<u32> = range(vr::ETA_REF).collect();
-    let output = |deps: Vec<u32>| {
-        move |n: &str, v: u32, d: &str, _: usize| RealVar::output(n, v, d).depends_on(&deps)
+    let output = |what: &'static str, unit: UnitOf, deps: Vec<u32>| {
+        move |i, n: &str, v| {
+            RealVar::output(n, v, &on_axis(what, i))
+                .unit(unit(i))
+                .depends_on(&deps)
+        }
     };
+    // Gains and nominal coefficients: non-negative, started at the library's defaults.
+    let non_negative = |what: &'static str, unit: Option<UnitOf>, starts: [f64; 5]| {
+        move |i, n: &str, v| {
+            let var = RealVar::parameter(n, v, &on_axis(what, i))
+                .start(starts[i])
+                .min(0.0);
+            match unit {
+                Some(unit) => var.unit(unit(i)),
+                None => var,
+            }
+        }
+    };
+    let positive = |what: &'static str, unit: UnitOf, start: f64| {
+        move |i, n: &str, v| {
+            RealVar::parameter(n, v, &on_axis(what, i))
+                .unit(unit(i))
+                .start(start)
+                .positive()
+        }
+    };
+    let gain = |v: Vector5| -> [f64; 5] { v.into() };
 
-    let mut b = ModelDescription::builder(
+    ModelDescription::builder(
         "uuv_controller",
         "Trajectory-tracking controller of a 5-DOF UUV: finite-time dynamic-surface second-order \
          sliding mode (FTDSMC, eqs. 10-18) or the PD baseline (eqs. 30-31), sampled at the \
@@ -135,312 +143,46 @@ static DESCRIPTION: LazyLock<ModelDescription> = LazyLock::new(|| {
     .license("MIT OR Apache-2.0")
     .default_experiment(0.0, 100.0, 0.001)
     // Units of the differentiator's bound on the derivative of e2_dot (jerk).
-    .unit(
-        "m/s3",
-        BaseUnit {
-            kg: 0,
-            m: 1,
-            s: -3,
-            a: 0,
-            k: 0,
-            mol: 0,
-            cd: 0,
-            rad: 0,
-            factor: 1.0,
-        },
-    )
-    .unit(
-        "rad/s3",
-        BaseUnit {
-            kg: 0,
-            m: 0,
-            s: -3,
-            a: 0,
-            k: 0,
-            mol: 0,
-            cd: 0,
-            rad: 1,
-            factor: 1.0,
-        },
-    );
-    b = vector5(
-        b,
-        "eta",
-        vr::ETA,
-        "Measured earth-frame position and attitude",
-        pose,
-        input,
-    );
-    b = vector5(
-        b,
-        "eta_dot",
-        vr::ETA_DOT,
-        "Measured earth-frame velocity",
-        rate,
-        input,
-    );
-    b = vector5(
-        b,
-        "eta_ddot",
-        vr::ETA_DDOT,
-        "Measured earth-frame acceleration (used when rho2_source = 2)",
-        accel,
-        input,
-    );
-    b = vector5(
-        b,
-        "eta_ref",
-        vr::ETA_REF,
-        "External reference (used when reference = 2)",
-        pose,
-        input,
-    );
-    b = vector5(
-        b,
-        "eta_ref_dot",
-        vr::ETA_REF_DOT,
-        "External reference velocity (used when reference = 2)",
-        rate,
-        input,
-    );
-    b = vector5(
-        b,
-        "eta_ref_ddot",
-        vr::ETA_REF_DDOT,
-        "External reference acceleration (reference = 2; neither law needs it: the dynamic-surface filter avoids differentiating sigma)",
-        accel,
-        input,
-    );
-    b = vector5(
-        b,
-        "tau",
-        vr::TAU,
-        "Body-frame control force/moment",
-        force,
-        output(tau_deps),
-    );
-    b = vector5(
-        b,
-        "e",
-        vr::E,
-        "Tracking error e1 = eta - eta_d",
-        pose,
-        output(e_deps),
-    );
-    b = vector5(
-        b,
-        "s",
-        vr::S,
-        "Sliding variable of eq. 16 (0 in PD mode)",
-        rate.map(|u| if u == "m/s" { "m/s2" } else { "rad/s2" }),
-        output(s_deps),
-    );
-    b = vector5(
-        b,
-        "eta_d",
-        vr::ETA_D,
-        "Reference in use",
-        pose,
-        output(eta_d_deps),
-    );
-    b = vector5(
-        b,
-        "K1",
-        vr::K1,
-        "FTDSMC virtual-control gain K1 (eq. 11)",
-        per_axis("m/s", "rad/s"),
-        gain(ft.k1),
-    );
-    b = b
-        .real(
-            RealVar::parameter("mu", vr::MU, "FTDSMC tanh boundary-layer width mu (eq. 11)")
-                .start(ft.mu)
-                .positive(),
-        )
-        .real(
-            RealVar::parameter(
-                "varsigma",
-                vr::VARSIGMA,
-                "FTDSMC filter time constant varsigma (eq. 12)",
-            )
-            .unit("s")
-            .start(ft.varsigma)
-            .positive(),
-        );
-    b = vector5(
-        b,
-        "lambda",
-        vr::LAMBDA,
-        "FTDSMC sliding-surface gain lambda (eq. 16)",
-        per_axis("1/s", "1/s"),
-        gain(ft.lambda),
-    );
-    b = vector5(
-        b,
-        "gamma",
-        vr::GAMMA,
-        "FTDSMC sliding-surface integral gain gamma (eq. 16)",
-        per_axis("1/s", "1/s"),
-        gain(ft.gamma),
-    );
-    b = vector5(
-        b,
-        "K2",
-        vr::K2,
-        "FTDSMC switching gain K2 (eq. 18; > 1 and above the disturbance rate)",
-        none,
-        gain(ft.k2),
-    );
-    b = vector5(
-        b,
-        "Ks",
-        vr::KS,
-        "FTDSMC linear reaching gain Ks (eq. 18)",
-        per_axis("1/s", "1/s"),
-        gain(ft.ks),
-    );
-    b = vector5(
-        b,
-        "kp",
-        vr::KP,
-        "PD proportional gain kp (eq. 31)",
-        per_axis("N/m", "N.m/rad"),
-        gain(pd.kp),
-    );
-    b = vector5(
-        b,
-        "kd",
-        vr::KD,
-        "PD derivative gain kd (eq. 31)",
-        per_axis("N.s/m", "N.m.s/rad"),
-        gain(pd.kd),
-    );
-    b = b.real(
-        RealVar::parameter(
-            "w",
-            vr::W,
-            "Frequency w of the paper's reference trajectory (eq. 29)",
-        )
-        .unit("rad/s")
-        .start(PaperReference::default().w),
-    );
-    b = b
-        .real(
-            RealVar::parameter(
-                "nominal.m",
-                vr::NOMINAL_M,
-                "Controller's nominal rigid-body mass",
-            )
-            .unit("kg")
-            .start(nominal.mass)
-            .positive(),
-        )
-        .real(
-            RealVar::parameter(
-                "nominal.Iy",
-                vr::NOMINAL_IY,
-                "Controller's nominal pitch inertia",
-            )
-            .unit("kg.m2")
-            .start(nominal.iy)
-            .positive(),
-        )
-        .real(
-            RealVar::parameter(
-                "nominal.Iz",
-                vr::NOMINAL_IZ,
-                "Controller's nominal yaw inertia",
-            )
-            .unit("kg.m2")
-            .start(nominal.iz)
-            .positive(),
-        );
-    let nonneg = |starts: [f64; 5]| {
-        move |n: &str, v: u32, d: &str, i: usize| {
-            RealVar::parameter(n, v, d).start(starts[i]).min(0.0)
-        }
-    };
-    b = vector5(
-        b,
-        "nominal.added_mass",
-        vr::NOMINAL_ADDED_MASS,
-        "Controller's nominal added mass magnitude",
-        per_axis("kg", "kg.m2"),
-        nonneg(nominal.added_mass),
-    );
-    b = vector5(
-        b,
-        "nominal.d_lin",
-        vr::NOMINAL_D_LIN,
-        "Controller's nominal linear damping",
-        per_axis("N.s/m", "N.m.s/rad"),
-        nonneg(nominal.linear_damping),
-    );
-    b = vector5(
-        b,
-        "nominal.d_quad",
-        vr::NOMINAL_D_QUAD,
-        "Controller's nominal quadratic damping",
-        per_axis("N.s2/m2", "N.m.s2/rad2"),
-        nonneg(nominal.quadratic_damping),
-    );
-    b = b
-        .real(
-            RealVar::parameter("nominal.W", vr::NOMINAL_W, "Controller's nominal weight")
-                .unit("N")
-                .start(nominal.weight)
-                .min(0.0),
-        )
-        .real(
-            RealVar::parameter("nominal.B", vr::NOMINAL_B, "Controller's nominal buoyancy")
-                .unit("N")
-                .start(nominal.buoyancy)
-                .min(0.0),
-        )
-        .real(
-            RealVar::parameter(
-                "nominal.zg",
-                vr::NOMINAL_ZG,
-                "Controller's nominal centre of gravity z",
-            )
-            .unit("m")
-            .start(nominal.zg),
-        )
-        .real(
-            RealVar::parameter(
-                "nominal.zb",
-                vr::NOMINAL_ZB,
-                "Controller's nominal centre of buoyancy z",
-            )
-            .unit("m")
-            .start(nominal.zb),
-        );
-    b = vector5(
-        b,
-        "tau_max",
-        vr::TAU_MAX,
-        "Per-axis saturation |tau| <= tau_max (when saturation_enabled)",
-        force,
-        |n, v, d, _| RealVar::parameter(n, v, d).start(1000.0).positive(),
-    );
-    b = vector5(
-        b,
-        "levant_L",
-        vr::LEVANT_L,
-        "Lipschitz constant of Levant's differentiator (rho2_source = 3)",
-        per_axis("m/s3", "rad/s3"),
-        |n, v, d, _| {
-            RealVar::parameter(n, v, d)
-                .start(lev.lipschitz[0])
-                .positive()
-        },
-    );
-    b.integer(IntegerVar::parameter("mode", vr::MODE, "Control law: 1 = FTDSMC, 2 = PD").start(MODE_FTDSMC).min(1).max(2))
-        .integer(IntegerVar::parameter("reference", vr::REFERENCE, "Reference: 1 = the paper's trajectory (eq. 29), 2 = the external inputs eta_ref*").start(REFERENCE_PAPER).min(1).max(2))
-        .integer(IntegerVar::parameter("rho2_source", vr::RHO2_SOURCE, "FTDSMC rho2 = e2_dot: 1 = backward difference, 2 = measured acceleration eta_ddot, 3 = Levant differentiator").start(1).min(1).max(3))
-        .boolean(BooleanVar::parameter("saturation_enabled", vr::SATURATION_ENABLED, "Clamp tau per axis to +-tau_max").start(false))
-        .boolean(BooleanVar::parameter("pd_transpose_jacobian", vr::PD_TRANSPOSE_JACOBIAN, "PD only: apply tau = J(eta)^T tau_PD instead of tau_PD (the paper applies tau_PD directly)").start(false))
-        .build()
+    .unit("m/s3", BaseUnit { kg: 0, m: 1, s: -3, a: 0, k: 0, mol: 0, cd: 0, rad: 0, factor: 1.0 })
+    .unit("rad/s3", BaseUnit { kg: 0, m: 0, s: -3, a: 0, k: 0, mol: 0, cd: 0, rad: 1, factor: 1.0 })
+    .real_vector::<5>("eta", vr::ETA, input("Measured earth-frame position and attitude", pose))
+    .real_vector::<5>("eta_dot", vr::ETA_DOT, input("Measured earth-frame velocity", rate))
+    .real_vector::<5>("eta_ddot", vr::ETA_DDOT, input("Measured earth-frame acceleration (used when rho2_source = 2)", accel))
+    .real_vector::<5>("eta_ref", vr::ETA_REF, input("External reference (used when reference = 2)", pose))
+    .real_vector::<5>("eta_ref_dot", vr::ETA_REF_DOT, input("External reference velocity (used when reference = 2)", rate))
+    .real_vector::<5>("eta_ref_ddot", vr::ETA_REF_DDOT, input("External reference acceleration (reference = 2; neither law needs it: the dynamic-surface filter avoids differentiating sigma)", accel))
+    .real_vector::<5>("tau", vr::TAU, output("Body-frame control force/moment", force, tau_deps))
+    .real_vector::<5>("e", vr::E, output("Tracking error e1 = eta - eta_d", pose, e_deps))
+    .real_vector::<5>("s", vr::S, output("Sliding variable of eq. 16 (0 in PD mode)", accel, s_deps))
+    .real_vector::<5>("eta_d", vr::ETA_D, output("Reference in use", pose, eta_d_deps))
+    .real_vector::<5>("K1", vr::K1, non_negative("FTDSMC virtual-control gain K1 (eq. 11)", Some(rate), gain(ft.k1)))
+    .real(RealVar::parameter("mu", vr::MU, "FTDSMC tanh boundary-layer width mu (eq. 11)").start(ft.mu).positive())
+    .real(RealVar::parameter("varsigma", vr::VARSIGMA, "FTDSMC filter time constant varsigma (eq. 12)").unit("s").start(ft.varsigma).positive())
+    .real_vector::<5>("lambda", vr::LAMBDA, non_negative("FTDSMC sliding-surface gain lambda (eq. 16)", Some(per_second), gain(ft.lambda)))
+    .real_vector::<5>("gamma", vr::GAMMA, non_negative("FTDSMC sliding-surface integral gain gamma (eq. 16)", Some(per_second), gain(ft.gamma)))
+    .real_vector::<5>("K2", vr::K2, non_negative("FTDSMC switching gain K2 (eq. 18; > 1 and above the disturbance rate)", None, gain(ft.k2)))
+    .real_vector::<5>("Ks", vr::KS, non_negative("FTDSMC linear reaching gain Ks (eq. 18)", Some(per_second), gain(ft.ks)))
+    .real_vector::<5>("kp", vr::KP, non_negative("PD proportional gain kp (eq. 31)", Some(|i| axis_unit(i, "N/m", "N.m/rad")), gain(pd.kp)))
+    .real_vector::<5>("kd", vr::KD, non_negative("PD derivative gain kd (eq. 31)", Some(|i| axis_unit(i, "N.s/m", "N.m.s/rad")), gain(pd.kd)))
+    .real(RealVar::parameter("w", vr::W, "Frequency w of the paper's reference trajectory (eq. 29)").unit("rad/s").start(PaperReference::default().w))
+    .real(RealVar::parameter("nominal.m", vr::NOMINAL_M, "Controller's nominal rigid-body mass").unit("kg").start(nominal.mass).positive())
+    .real(RealVar::parameter("nominal.Iy", vr::NOMINAL_IY, "Controller's nominal pitch inertia").unit("kg.m2").start(nominal.iy).positive())
+    .real(RealVar::parameter("nominal.Iz", vr::NOMINAL_IZ, "Controller's nominal yaw inertia").unit("kg.m2").start(nominal.iz).positive())
+    .real_vector::<5>("nominal.added_mass", vr::NOMINAL_ADDED_MASS, non_negative("Controller's nominal added mass magnitude", Some(|i| axis_unit(i, "kg", "kg.m2")), nominal.added_mass))
+    .real_vector::<5>("nominal.d_lin", vr::NOMINAL_D_LIN, non_negative("Controller's nominal linear damping", Some(|i| axis_unit(i, "N.s/m", "N.m.s/rad")), nominal.linear_damping))
+    .real_vector::<5>("nominal.d_quad", vr::NOMINAL_D_QUAD, non_negative("Controller's nominal quadratic damping", Some(|i| axis_unit(i, "N.s2/m2", "N.m.s2/rad2")), nominal.quadratic_damping))
+    .real(RealVar::parameter("nominal.W", vr::NOMINAL_W, "Controller's nominal weight").unit("N").start(nominal.weight).min(0.0))
+    .real(RealVar::parameter("nominal.B", vr::NOMINAL_B, "Controller's nominal buoyancy").unit("N").start(nominal.buoyancy).min(0.0))
+    .real(RealVar::parameter("nominal.zg", vr::NOMINAL_ZG, "Controller's nominal centre of gravity z").unit("m").start(nominal.zg))
+    .real(RealVar::parameter("nominal.zb", vr::NOMINAL_ZB, "Controller's nominal centre of buoyancy z").unit("m").start(nominal.zb))
+    .real_vector::<5>("tau_max", vr::TAU_MAX, positive("Per-axis saturation |tau| <= tau_max (when saturation_enabled)", force, 1000.0))
+    .real_vector::<5>("levant_L", vr::LEVANT_L, positive("Lipschitz constant of Levant's differentiator (rho2_source = 3)", |i| axis_unit(i, "m/s3", "rad/s3"), lev.lipschitz[0]))
+    .integer(IntegerVar::parameter("mode", vr::MODE, "Control law: 1 = FTDSMC, 2 = PD").start(MODE_FTDSMC).min(1).max(2))
+    .integer(IntegerVar::parameter("reference", vr::REFERENCE, "Reference: 1 = the paper's trajectory (eq. 29), 2 = the external inputs eta_ref*").start(REFERENCE_PAPER).min(1).max(2))
+    .integer(IntegerVar::parameter("rho2_source", vr::RHO2_SOURCE, "FTDSMC rho2 = e2_dot: 1 = backward difference, 2 = measured acceleration eta_ddot, 3 = Levant differentiator").start(1).min(1).max(3))
+    .boolean(BooleanVar::parameter("saturation_enabled", vr::SATURATION_ENABLED, "Clamp tau per axis to +-tau_max").start(false))
+    .boolean(BooleanVar::parameter("pd_transpose_jacobian", vr::PD_TRANSPOSE_JACOBIAN, "PD only: apply tau = J(eta)^T tau_PD instead of tau_PD (the paper applies tau_PD directly)").start(false))
+    .build()
 });
 
 fn v5(values: &Values, first: u32) -> Vector5 {
@@ -449,19 +191,6 @@ fn v5(values: &Values, first: u32) -> Vector5 {
 
 fn set_v5(values: &mut Values, first: u32, x: &Vector5) {
     values.set_reals::<5>(first, &(*x).into());
-}
-
-/// Writes `modelDescription.xml` and the documentation page `index.html` into `dir`.
-pub fn write_description(dir: &std::path::Path) -> std::io::Result<()> {
-    std::fs::create_dir_all(dir)?;
-    std::fs::write(
-        dir.join("modelDescription.xml"),
-        UuvController::description().to_xml(),
-    )?;
-    std::fs::write(
-        dir.join("index.html"),
-        UuvController::description().to_html(),
-    )
 }
 
 /// Where the reference comes from.

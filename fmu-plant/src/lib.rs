@@ -7,10 +7,10 @@ use std::sync::LazyLock;
 
 use fmi2_cs::{BooleanVar, Fmi2Model, ModelDescription, RealVar, StepError, Values};
 use serde::{Deserialize, Serialize};
-use uuv::Vector5;
 use uuv::plant::{Plant, PlantConfig, PlantState};
 use uuv::scenario::Disturbance;
 use uuv::vehicle::VehicleParams;
+use uuv::{AXIS_LABELS, Vector5, axis_unit};
 
 /// Real value references (dense from 0); a 5-vector `x[1..5]` takes `X .. X + 5`.
 pub mod vr {
@@ -39,49 +39,42 @@ pub mod vr {
     pub const DISTURBANCE_ENABLED: u32 = 0;
 }
 
-const AXES: [&str; 5] = ["surge/x", "sway/y", "heave/z", "pitch/theta", "yaw/psi"];
-
-/// Units per axis: translational for 1..3, rotational for 4..5.
-fn per_axis(lin: &'static str, ang: &'static str) -> [&'static str; 5] {
-    [lin, lin, lin, ang, ang]
-}
-
-/// Declares the Real 5-vector `name[1..5]` at value references `first .. first + 5`.
-pub(crate) fn vector5(
-    mut b: fmi2_cs::ModelDescriptionBuilder,
-    make: impl Fn(String, u32, String) -> RealVar,
-    name: &str,
-    first: u32,
-    what: &str,
-    units: [&str; 5],
-) -> fmi2_cs::ModelDescriptionBuilder {
-    for i in 0..5 {
-        let var = make(
-            format!("{name}[{}]", i + 1),
-            first + i as u32,
-            format!("{what}, {}", AXES[i]),
-        );
-        b = b.real(var.unit(units[i]));
-    }
-    b
+/// `what, surge/x` etc.: the description of entry `i` of a vector.
+fn on_axis(what: &str, i: usize) -> String {
+    format!("{what}, {}", AXIS_LABELS[i])
 }
 
 static DESCRIPTION: LazyLock<ModelDescription> = LazyLock::new(|| {
     let d = VehicleParams::bluerov2_heavy();
-    let force = per_axis("N", "N.m");
-    let input = |start: f64| {
-        move |n: String, v: u32, desc: String| RealVar::input(&n, v, &desc).start(start)
-    };
-    let output = |deps: &'static [u32]| {
-        move |n: String, v: u32, desc: String| RealVar::output(&n, v, &desc).depends_on(deps)
-    };
-    let param = |starts: [f64; 5]| {
-        move |n: String, v: u32, desc: String| {
-            RealVar::parameter(&n, v, &desc).start(starts[index_of(&n)])
+    let force = |i| axis_unit(i, "N", "N.m");
+    let input = |what: &'static str, unit: fn(usize) -> &'static str| {
+        move |i, n: &str, v| {
+            RealVar::input(n, v, &on_axis(what, i))
+                .unit(unit(i))
+                .start(0.0)
         }
     };
+    let output = |what: &'static str, unit: fn(usize) -> &'static str, deps: &'static [u32]| {
+        move |i, n: &str, v| {
+            RealVar::output(n, v, &on_axis(what, i))
+                .unit(unit(i))
+                .depends_on(deps)
+        }
+    };
+    let param = |what: &'static str, unit: fn(usize) -> &'static str, starts: [f64; 5]| {
+        move |i, n: &str, v| {
+            RealVar::parameter(n, v, &on_axis(what, i))
+                .unit(unit(i))
+                .start(starts[i])
+        }
+    };
+    let non_negative = |what, unit, starts| {
+        let p = param(what, unit, starts);
+        move |i, n: &str, v| p(i, n, v).min(0.0)
+    };
+    // eta_ddot responds to tau and tau_ext within the same communication point.
     const TAU_INPUTS: [u32; 10] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9];
-    let mut b = ModelDescription::builder(
+    ModelDescription::builder(
         "uuv_plant",
         "5-DOF unmanned underwater vehicle (eqs. 1-2 of the FTDSMC paper; BlueROV2 Heavy defaults) \
          under the paper's ocean disturbance, integrated with classical RK4",
@@ -90,163 +83,31 @@ static DESCRIPTION: LazyLock<ModelDescription> = LazyLock::new(|| {
     .author("uuv-fmu")
     .version(env!("CARGO_PKG_VERSION"))
     .license("MIT OR Apache-2.0")
-    .default_experiment(0.0, 100.0, 0.001);
-    b = vector5(
-        b,
-        input(0.0),
-        "tau",
-        vr::TAU,
-        "Body-frame control force/moment",
-        force,
-    );
-    b = vector5(
-        b,
-        input(0.0),
-        "tau_ext",
-        vr::TAU_EXT,
-        "Extra external body-frame force/moment (added to tau and the disturbance)",
-        force,
-    );
-    b = vector5(
-        b,
-        output(&[]),
-        "eta",
-        vr::ETA,
-        "Earth-frame (NED) position and attitude",
-        per_axis("m", "rad"),
-    );
-    b = vector5(
-        b,
-        output(&[]),
-        "nu",
-        vr::NU,
-        "Body-frame velocity",
-        per_axis("m/s", "rad/s"),
-    );
-    b = vector5(
-        b,
-        output(&[]),
-        "eta_dot",
-        vr::ETA_DOT,
-        "Earth-frame velocity J(eta) nu",
-        per_axis("m/s", "rad/s"),
-    );
-    b = vector5(
-        b,
-        output(&TAU_INPUTS),
-        "eta_ddot",
-        vr::ETA_DDOT,
-        "Earth-frame acceleration with the current tau applied (direct feedthrough)",
-        per_axis("m/s2", "rad/s2"),
-    );
-    b = vector5(
-        b,
-        output(&[]),
-        "tau_d",
-        vr::TAU_D,
-        "Ocean disturbance being applied (eq. 29, times the scale)",
-        force,
-    );
-    b = b
-        .real(
-            RealVar::parameter("m", vr::M, "Rigid-body mass")
-                .unit("kg")
-                .start(d.mass)
-                .positive(),
-        )
-        .real(
-            RealVar::parameter("Iy", vr::IY, "Pitch moment of inertia")
-                .unit("kg.m2")
-                .start(d.iy)
-                .positive(),
-        )
-        .real(
-            RealVar::parameter("Iz", vr::IZ, "Yaw moment of inertia")
-                .unit("kg.m2")
-                .start(d.iz)
-                .positive(),
-        );
-    b = vector5(
-        b,
-        param(d.added_mass),
-        "added_mass",
-        vr::ADDED_MASS,
-        "Added mass magnitude (|X_udot|, |Y_vdot|, |Z_wdot|, |M_qdot|, |N_rdot|)",
-        per_axis("kg", "kg.m2"),
-    );
-    b = vector5(
-        b,
-        param(d.linear_damping),
-        "d_lin",
-        vr::D_LIN,
-        "Linear damping coefficient",
-        per_axis("N.s/m", "N.m.s/rad"),
-    );
-    b = vector5(
-        b,
-        param(d.quadratic_damping),
-        "d_quad",
-        vr::D_QUAD,
-        "Quadratic damping coefficient",
-        per_axis("N.s2/m2", "N.m.s2/rad2"),
-    );
-    b = b
-        .real(
-            RealVar::parameter("W", vr::W, "Weight m g")
-                .unit("N")
-                .start(d.weight)
-                .min(0.0),
-        )
-        .real(
-            RealVar::parameter("B", vr::B, "Buoyancy rho g V")
-                .unit("N")
-                .start(d.buoyancy)
-                .min(0.0),
-        )
-        .real(
-            RealVar::parameter("zg", vr::ZG, "Centre of gravity z (NED, positive down)")
-                .unit("m")
-                .start(d.zg),
-        )
-        .real(
-            RealVar::parameter(
-                "zb",
-                vr::ZB,
-                "Centre of buoyancy z (NED; -0.01 = 1 cm above the CG)",
-            )
-            .unit("m")
-            .start(d.zb),
-        );
-    b = vector5(
-        b,
-        param([0.0; 5]),
-        "eta_0",
-        vr::ETA_0,
-        "Initial position and attitude (|theta| < pi/2)",
-        per_axis("m", "rad"),
-    );
-    b = vector5(
-        b,
-        param([0.0; 5]),
-        "nu_0",
-        vr::NU_0,
-        "Initial body-frame velocity",
-        per_axis("m/s", "rad/s"),
-    );
-    b.real(RealVar::parameter("disturbance_scale", vr::DISTURBANCE_SCALE, "Scale factor of the ocean disturbance of eq. 29").start(1.0))
-        .real(RealVar::parameter("max_step", vr::MAX_STEP, "Largest internal RK4 step; a communication step uses ceil(h / max_step) equal sub-steps").unit("s").start(1e-3).positive())
-        .boolean(BooleanVar::parameter("disturbance_enabled", vr::DISTURBANCE_ENABLED, "Apply the ocean disturbance of eq. 29").start(true))
-        .build()
+    .default_experiment(0.0, 100.0, 0.001)
+    .real_vector::<5>("tau", vr::TAU, input("Body-frame control force/moment", force))
+    .real_vector::<5>("tau_ext", vr::TAU_EXT, input("Extra external body-frame force/moment (added to tau and the disturbance)", force))
+    .real_vector::<5>("eta", vr::ETA, output("Earth-frame (NED) position and attitude", |i| axis_unit(i, "m", "rad"), &[]))
+    .real_vector::<5>("nu", vr::NU, output("Body-frame velocity", |i| axis_unit(i, "m/s", "rad/s"), &[]))
+    .real_vector::<5>("eta_dot", vr::ETA_DOT, output("Earth-frame velocity J(eta) nu", |i| axis_unit(i, "m/s", "rad/s"), &[]))
+    .real_vector::<5>("eta_ddot", vr::ETA_DDOT, output("Earth-frame acceleration with the current tau applied (direct feedthrough)", |i| axis_unit(i, "m/s2", "rad/s2"), &TAU_INPUTS))
+    .real_vector::<5>("tau_d", vr::TAU_D, output("Ocean disturbance being applied (eq. 29, times the scale)", force, &[]))
+    .real(RealVar::parameter("m", vr::M, "Rigid-body mass").unit("kg").start(d.mass).positive())
+    .real(RealVar::parameter("Iy", vr::IY, "Pitch moment of inertia").unit("kg.m2").start(d.iy).positive())
+    .real(RealVar::parameter("Iz", vr::IZ, "Yaw moment of inertia").unit("kg.m2").start(d.iz).positive())
+    .real_vector::<5>("added_mass", vr::ADDED_MASS, non_negative("Added mass magnitude (|X_udot|, |Y_vdot|, |Z_wdot|, |M_qdot|, |N_rdot|)", |i| axis_unit(i, "kg", "kg.m2"), d.added_mass))
+    .real_vector::<5>("d_lin", vr::D_LIN, non_negative("Linear damping coefficient", |i| axis_unit(i, "N.s/m", "N.m.s/rad"), d.linear_damping))
+    .real_vector::<5>("d_quad", vr::D_QUAD, non_negative("Quadratic damping coefficient", |i| axis_unit(i, "N.s2/m2", "N.m.s2/rad2"), d.quadratic_damping))
+    .real(RealVar::parameter("W", vr::W, "Weight m g").unit("N").start(d.weight).min(0.0))
+    .real(RealVar::parameter("B", vr::B, "Buoyancy rho g V").unit("N").start(d.buoyancy).min(0.0))
+    .real(RealVar::parameter("zg", vr::ZG, "Centre of gravity z (NED, positive down)").unit("m").start(d.zg))
+    .real(RealVar::parameter("zb", vr::ZB, "Centre of buoyancy z (NED; -0.01 = 1 cm above the CG)").unit("m").start(d.zb))
+    .real_vector::<5>("eta_0", vr::ETA_0, param("Initial position and attitude (|theta| < pi/2)", |i| axis_unit(i, "m", "rad"), [0.0; 5]))
+    .real_vector::<5>("nu_0", vr::NU_0, param("Initial body-frame velocity", |i| axis_unit(i, "m/s", "rad/s"), [0.0; 5]))
+    .real(RealVar::parameter("disturbance_scale", vr::DISTURBANCE_SCALE, "Scale factor of the ocean disturbance of eq. 29").start(1.0))
+    .real(RealVar::parameter("max_step", vr::MAX_STEP, "Largest internal RK4 step; a communication step uses ceil(h / max_step) equal sub-steps").unit("s").start(1e-3).positive())
+    .boolean(BooleanVar::parameter("disturbance_enabled", vr::DISTURBANCE_ENABLED, "Apply the ocean disturbance of eq. 29").start(true))
+    .build()
 });
-
-/// Axis index (0-based) of a structured name `x[i]`.
-fn index_of(name: &str) -> usize {
-    let open = name.rfind('[').expect("vector names end in [i]");
-    name[open + 1..name.len() - 1]
-        .parse::<usize>()
-        .expect("index")
-        - 1
-}
 
 fn v5(values: &Values, first: u32) -> Vector5 {
     Vector5::from(values.reals::<5>(first))
@@ -254,16 +115,6 @@ fn v5(values: &Values, first: u32) -> Vector5 {
 
 fn set_v5(values: &mut Values, first: u32, x: &Vector5) {
     values.set_reals::<5>(first, &(*x).into());
-}
-
-/// Writes `modelDescription.xml` and the documentation page `index.html` into `dir`.
-pub fn write_description(dir: &std::path::Path) -> std::io::Result<()> {
-    std::fs::create_dir_all(dir)?;
-    std::fs::write(
-        dir.join("modelDescription.xml"),
-        UuvPlant::description().to_xml(),
-    )?;
-    std::fs::write(dir.join("index.html"), UuvPlant::description().to_html())
 }
 
 /// The model state the FMU carries between steps.

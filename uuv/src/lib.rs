@@ -27,3 +27,15 @@ pub type Matrix5 = nalgebra::SMatrix<f64, 5, 5>;
 
 /// Names of the five degrees of freedom, in vector order.
 pub const DOF_NAMES: [&str; 5] = ["x", "y", "z", "theta", "psi"];
+
+/// Motion and coordinate of each degree of freedom, for labels and descriptions.
+pub const AXIS_LABELS: [&str; 5] = ["surge/x", "sway/y", "heave/z", "pitch/theta", "yaw/psi"];
+
+/// Picks the translational unit for axes 1-3 and the rotational one for axes 4-5.
+pub fn axis_unit(
+    axis: usize,
+    translational: &'static str,
+    rotational: &'static str,
+) -> &'static str {
+    if axis < 3 { translational } else { rotational }
+}

@@ -1,5 +1,7 @@
 //! Writes the controller FMU's modelDescription.xml and documentation page into a directory.
+use fmi2_cs::Fmi2Model;
+
 fn main() -> std::io::Result<()> {
     let dir = std::env::args().nth(1).unwrap_or_else(|| ".".into());
-    uuv_controller::write_description(std::path::Path::new(&dir))
+    fmi2_cs::generated::write_fmu_files(uuv_controller::UuvController::description(), dir.as_ref())
 }
