@@ -6,7 +6,7 @@
 //! valgrind --tool=callgrind --toggle-collect='*measured*' target/release/profile pd-fmu 10000
 //! ```
 //!
-//! Variants: plant-direct, plant-fmu, ftdsmc-direct, ftdsmc-fmu, pd-direct, pd-fmu,
+//! `profile plant-fmu 2000 8`: 8 RK4 sub-steps per step. Variants: plant-direct, plant-fmu, ftdsmc-direct, ftdsmc-fmu, pd-direct, pd-fmu,
 //! loop-direct, loop-fmu (the FTDSMC closed loop).
 
 use std::hint::black_box;
@@ -28,7 +28,7 @@ fn measured(n: usize, mut f: impl FnMut(usize)) {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: profile VARIANT STEPS (VARIANT: plant-direct plant-fmu ftdsmc-direct \
+    let usage = "usage: profile VARIANT STEPS [SUBSTEPS] (VARIANT: plant-direct plant-fmu ftdsmc-direct \
                  ftdsmc-fmu pd-direct pd-fmu loop-direct loop-fmu)";
     let (Some(variant), Some(n)) = (
         args.get(1),
@@ -37,6 +37,8 @@ fn main() {
         eprintln!("{usage}");
         std::process::exit(2);
     };
+    // plant variants: optional third argument, the number of RK4 sub-steps per 1 ms step
+    let substeps: u32 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1);
     let fmus = Fmus::load().unwrap_or_else(|e| panic!("{e}"));
     let mode = if variant.starts_with("pd") {
         Mode::Pd
@@ -47,13 +49,17 @@ fn main() {
     let m = rec.tau.len();
     match variant.as_str() {
         "plant-direct" => {
-            let mut p = DirectPlant::new(&PlantConfig::default(), H);
+            let config = PlantConfig {
+                max_step: H / substeps as f64,
+                ..Default::default()
+            };
+            let mut p = DirectPlant::new(&config, H);
             measured(n, |k| {
                 black_box(p.step(&rec.tau[k % m]));
             });
         }
         "plant-fmu" => {
-            let mut p = FmuPlant::new(&fmus.plant, H, None).unwrap();
+            let mut p = FmuPlant::new(&fmus.plant, H, Some(H / substeps as f64)).unwrap();
             measured(n, |k| {
                 black_box(p.step(&rec.tau[k % m]));
             });
