@@ -535,17 +535,17 @@ mod tests {
         }
     }
 
-    /// Through the C ABI when the .so files are there (skipped otherwise: `cargo test` does
-    /// not build them in release mode).
+    /// Through the C ABI of the `.so` files in `$UUV_FMU_LIB_DIR`; opt-in (skipped when the
+    /// variable is unset): a plain `cargo test` builds no release `.so`, and a stale one in
+    /// `target/release` would fail on its GUID. The C-ABI equality is covered by `tests/`;
+    /// this checks the benchmark host itself.
     #[test]
     fn fmu_closed_loop_equals_the_library_when_built() {
-        let fmus = match Fmus::load() {
-            Ok(f) => f,
-            Err(e) => {
-                eprintln!("skipped: {e}");
-                return;
-            }
-        };
+        if std::env::var_os("UUV_FMU_LIB_DIR").is_none() {
+            eprintln!("skipped: set UUV_FMU_LIB_DIR to the directory of freshly built .so files");
+            return;
+        }
+        let fmus = Fmus::load().unwrap_or_else(|e| panic!("{e}"));
         for mode in [Mode::Ftdsmc, Mode::Pd] {
             let mut lp = FmuClosedLoop::new(&fmus, mode, 1.0).unwrap();
             let a = lp.run(1000).unwrap();
