@@ -156,26 +156,31 @@ pub unsafe fn set_debug_logging<M: Fmi2Model>(
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        with_instance::<M>(c, "fmi2SetDebugLogging", allowed::ANY_BUT_FATAL, |inst| {
-            if n == 0 {
-                return inst.set_debug_logging(logging_on != 0, None);
-            }
-            // SAFETY: the host passes `n` category pointers.
-            let Some(ptrs) = slice(categories, n) else {
-                return Err(Failure::Error(
-                    "NULL categories with nCategories > 0".into(),
-                ));
-            };
-            let mut cats = Vec::with_capacity(n);
-            for &p in ptrs {
-                if p.is_null() {
-                    return Err(Failure::Error("NULL category name".into()));
+        with_instance::<M>(
+            c,
+            "fmi2SetDebugLogging",
+            const { allowed::of("fmi2SetDebugLogging") },
+            |inst| {
+                if n == 0 {
+                    return inst.set_debug_logging(logging_on != 0, None);
                 }
-                // SAFETY: non-NULL, NUL-terminated per the contract.
-                cats.push(CStr::from_ptr(p));
-            }
-            inst.set_debug_logging(logging_on != 0, Some(&cats))
-        })
+                // SAFETY: the host passes `n` category pointers.
+                let Some(ptrs) = slice(categories, n) else {
+                    return Err(Failure::Error(
+                        "NULL categories with nCategories > 0".into(),
+                    ));
+                };
+                let mut cats = Vec::with_capacity(n);
+                for &p in ptrs {
+                    if p.is_null() {
+                        return Err(Failure::Error("NULL category name".into()));
+                    }
+                    // SAFETY: non-NULL, NUL-terminated per the contract.
+                    cats.push(CStr::from_ptr(p));
+                }
+                inst.set_debug_logging(logging_on != 0, Some(&cats))
+            },
+        )
     }
 }
 
@@ -276,21 +281,24 @@ pub unsafe fn setup_experiment<M: Fmi2Model>(
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        with_instance::<M>(c, "fmi2SetupExperiment", allowed::INSTANTIATED, |i| {
-            i.setup_experiment(start_time, (stop_time_defined != 0).then_some(stop_time))
-        })
+        with_instance::<M>(
+            c,
+            "fmi2SetupExperiment",
+            const { allowed::of("fmi2SetupExperiment") },
+            |i| i.setup_experiment(start_time, (stop_time_defined != 0).then_some(stop_time)),
+        )
     }
 }
 
 macro_rules! simple {
-    ($(#[$m:meta])* $fn:ident, $name:literal, $allowed:expr, $method:ident) => {
+    ($(#[$m:meta])* $fn:ident, $name:literal, $method:ident) => {
         $(#[$m])*
         ///
         /// # Safety
         /// See the module docs.
         pub unsafe fn $fn<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
             // SAFETY: forwarded contract.
-            unsafe { with_instance::<M>(c, $name, $allowed, |i| i.$method()) }
+            unsafe { with_instance::<M>(c, $name, const { allowed::of($name) }, |i| i.$method()) }
         }
     };
 }
@@ -299,28 +307,24 @@ simple!(
     /// `fmi2EnterInitializationMode`
     enter_initialization_mode,
     "fmi2EnterInitializationMode",
-    allowed::INSTANTIATED,
     enter_initialization_mode
 );
 simple!(
     /// `fmi2ExitInitializationMode`
     exit_initialization_mode,
     "fmi2ExitInitializationMode",
-    allowed::INIT,
     exit_initialization_mode
 );
 simple!(
     /// `fmi2Terminate`
     terminate,
     "fmi2Terminate",
-    allowed::TERMINATE,
     terminate
 );
 simple!(
     /// `fmi2Reset`
     reset,
     "fmi2Reset",
-    allowed::ANY_BUT_FATAL,
     reset
 );
 
@@ -338,7 +342,7 @@ macro_rules! get_fn {
         ) -> fmi2Status {
             // SAFETY: forwarded contract; arrays have `nvr` elements.
             unsafe {
-                with_instance::<M>(c, $name, allowed::GET, |i| {
+                with_instance::<M>(c, $name, const { allowed::of($name) }, |i| {
                     let (Some(vrs), Some(out)) = (slice(vr, nvr), slice_mut(value, nvr)) else {
                         return null_array();
                     };
@@ -372,16 +376,21 @@ pub unsafe fn get_string<M: Fmi2Model>(
 ) -> fmi2Status {
     // SAFETY: forwarded contract; arrays have `nvr` elements.
     unsafe {
-        with_instance::<M>(c, "fmi2GetString", allowed::GET, |i| {
-            let (Some(vrs), Some(out)) = (slice(vr, nvr), slice_mut(value, nvr)) else {
-                return null_array();
-            };
-            let strings = i.get_string(vrs)?;
-            for (o, s) in out.iter_mut().zip(strings) {
-                *o = s.as_ptr();
-            }
-            Ok(OK)
-        })
+        with_instance::<M>(
+            c,
+            "fmi2GetString",
+            const { allowed::of("fmi2GetString") },
+            |i| {
+                let (Some(vrs), Some(out)) = (slice(vr, nvr), slice_mut(value, nvr)) else {
+                    return null_array();
+                };
+                let strings = i.get_string(vrs)?;
+                for (o, s) in out.iter_mut().zip(strings) {
+                    *o = s.as_ptr();
+                }
+                Ok(OK)
+            },
+        )
     }
 }
 
@@ -399,7 +408,7 @@ macro_rules! set_fn {
         ) -> fmi2Status {
             // SAFETY: forwarded contract; arrays have `nvr` elements.
             unsafe {
-                with_instance::<M>(c, $name, allowed::SET, |i| {
+                with_instance::<M>(c, $name, const { allowed::of($name) }, |i| {
                     let (Some(vrs), Some(x)) = (slice(vr, nvr), slice(value, nvr)) else {
                         return null_array();
                     };
@@ -432,17 +441,22 @@ pub unsafe fn set_string<M: Fmi2Model>(
 ) -> fmi2Status {
     // SAFETY: forwarded contract; arrays have `nvr` elements, strings are NUL-terminated.
     unsafe {
-        with_instance::<M>(c, "fmi2SetString", allowed::SET, |i| {
-            let (Some(vrs), Some(x)) = (slice(vr, nvr), slice(value, nvr)) else {
-                return null_array();
-            };
-            let strs: Vec<Option<&CStr>> = x
-                .iter()
-                // SAFETY: non-NULL strings are NUL-terminated (contract).
-                .map(|&p| (!p.is_null()).then(|| CStr::from_ptr(p)))
-                .collect();
-            i.set_string(vrs, &strs)
-        })
+        with_instance::<M>(
+            c,
+            "fmi2SetString",
+            const { allowed::of("fmi2SetString") },
+            |i| {
+                let (Some(vrs), Some(x)) = (slice(vr, nvr), slice(value, nvr)) else {
+                    return null_array();
+                };
+                let strs: Vec<Option<&CStr>> = x
+                    .iter()
+                    // SAFETY: non-NULL strings are NUL-terminated (contract).
+                    .map(|&p| (!p.is_null()).then(|| CStr::from_ptr(p)))
+                    .collect();
+                i.set_string(vrs, &strs)
+            },
+        )
     }
 }
 
@@ -456,20 +470,25 @@ pub unsafe fn get_fmu_state<M: Fmi2Model>(
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        with_instance::<M>(c, "fmi2GetFMUstate", allowed::ANY_BUT_FATAL, |i| {
-            if state.is_null() {
-                return Err(Failure::Error("NULL FMUstate pointer".into()));
-            }
-            // SAFETY: `state` is non-NULL and points to the host's fmi2FMUstate variable.
-            let existing = (*state).cast::<Dynamic<M::State>>();
-            if existing.is_null() {
-                *state = Box::into_raw(Box::new(i.snapshot())).cast();
-            } else {
-                // SAFETY: a non-NULL state was created by this FMU (contract).
-                i.snapshot_into(&mut *existing);
-            }
-            Ok(OK)
-        })
+        with_instance::<M>(
+            c,
+            "fmi2GetFMUstate",
+            const { allowed::of("fmi2GetFMUstate") },
+            |i| {
+                if state.is_null() {
+                    return Err(Failure::Error("NULL FMUstate pointer".into()));
+                }
+                // SAFETY: `state` is non-NULL and points to the host's fmi2FMUstate variable.
+                let existing = (*state).cast::<Dynamic<M::State>>();
+                if existing.is_null() {
+                    *state = Box::into_raw(Box::new(i.snapshot())).cast();
+                } else {
+                    // SAFETY: a non-NULL state was created by this FMU (contract).
+                    i.snapshot_into(&mut *existing);
+                }
+                Ok(OK)
+            },
+        )
     }
 }
 
@@ -481,13 +500,18 @@ pub unsafe fn get_fmu_state<M: Fmi2Model>(
 pub unsafe fn set_fmu_state<M: Fmi2Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        with_instance::<M>(c, "fmi2SetFMUstate", allowed::ANY_BUT_FATAL, |i| {
-            if state.is_null() {
-                return Err(Failure::Error("NULL FMUstate".into()));
-            }
-            // SAFETY: created by get/deserialize of this FMU (contract).
-            i.restore(&*state.cast::<Dynamic<M::State>>())
-        })
+        with_instance::<M>(
+            c,
+            "fmi2SetFMUstate",
+            const { allowed::of("fmi2SetFMUstate") },
+            |i| {
+                if state.is_null() {
+                    return Err(Failure::Error("NULL FMUstate".into()));
+                }
+                // SAFETY: created by get/deserialize of this FMU (contract).
+                i.restore(&*state.cast::<Dynamic<M::State>>())
+            },
+        )
     }
 }
 
@@ -501,19 +525,24 @@ pub unsafe fn free_fmu_state<M: Fmi2Model>(
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        with_instance::<M>(c, "fmi2FreeFMUstate", allowed::ANY_BUT_FATAL, |_| {
-            if state.is_null() {
-                return Err(Failure::Error("NULL FMUstate pointer".into()));
-            }
-            // SAFETY: `state` is non-NULL and points to the host's fmi2FMUstate variable.
-            let p = (*state).cast::<Dynamic<M::State>>();
-            if !p.is_null() {
-                // SAFETY: created by Box::into_raw in this FMU and freed once.
-                drop(Box::from_raw(p));
-                *state = ptr::null_mut();
-            }
-            Ok(OK)
-        })
+        with_instance::<M>(
+            c,
+            "fmi2FreeFMUstate",
+            const { allowed::of("fmi2FreeFMUstate") },
+            |_| {
+                if state.is_null() {
+                    return Err(Failure::Error("NULL FMUstate pointer".into()));
+                }
+                // SAFETY: `state` is non-NULL and points to the host's fmi2FMUstate variable.
+                let p = (*state).cast::<Dynamic<M::State>>();
+                if !p.is_null() {
+                    // SAFETY: created by Box::into_raw in this FMU and freed once.
+                    drop(Box::from_raw(p));
+                    *state = ptr::null_mut();
+                }
+                Ok(OK)
+            },
+        )
     }
 }
 
@@ -531,7 +560,7 @@ pub unsafe fn serialized_fmu_state_size<M: Fmi2Model>(
         with_instance::<M>(
             c,
             "fmi2SerializedFMUstateSize",
-            allowed::ANY_BUT_FATAL,
+            const { allowed::of("fmi2SerializedFMUstateSize") },
             |_| {
                 if state.is_null() || size.is_null() {
                     return Err(Failure::Error("NULL FMUstate or size pointer".into()));
@@ -557,23 +586,28 @@ pub unsafe fn serialize_fmu_state<M: Fmi2Model>(
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        with_instance::<M>(c, "fmi2SerializeFMUstate", allowed::ANY_BUT_FATAL, |_| {
-            if state.is_null() || buf.is_null() {
-                return Err(Failure::Error("NULL FMUstate or buffer".into()));
-            }
-            // SAFETY: a non-NULL FMU state was created by this FMU (contract).
-            let d = &*state.cast::<Dynamic<M::State>>();
-            let bytes = serialize_state(M::description().guid(), d)?;
-            if bytes.len() > size {
-                return Err(Failure::Error(format!(
-                    "buffer of {size} bytes is too small: {} needed (use fmi2SerializedFMUstateSize)",
-                    bytes.len()
-                )));
-            }
-            // SAFETY: `buf` has `size >= bytes.len()` writable bytes (contract + check above).
-            ptr::copy_nonoverlapping(bytes.as_ptr(), buf.cast::<u8>(), bytes.len());
-            Ok(OK)
-        })
+        with_instance::<M>(
+            c,
+            "fmi2SerializeFMUstate",
+            const { allowed::of("fmi2SerializeFMUstate") },
+            |_| {
+                if state.is_null() || buf.is_null() {
+                    return Err(Failure::Error("NULL FMUstate or buffer".into()));
+                }
+                // SAFETY: a non-NULL FMU state was created by this FMU (contract).
+                let d = &*state.cast::<Dynamic<M::State>>();
+                let bytes = serialize_state(M::description().guid(), d)?;
+                if bytes.len() > size {
+                    return Err(Failure::Error(format!(
+                        "buffer of {size} bytes is too small: {} needed (use fmi2SerializedFMUstateSize)",
+                        bytes.len()
+                    )));
+                }
+                // SAFETY: `buf` has `size >= bytes.len()` writable bytes (contract + check above).
+                ptr::copy_nonoverlapping(bytes.as_ptr(), buf.cast::<u8>(), bytes.len());
+                Ok(OK)
+            },
+        )
     }
 }
 
@@ -590,23 +624,28 @@ pub unsafe fn deserialize_fmu_state<M: Fmi2Model>(
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        with_instance::<M>(c, "fmi2DeSerializeFMUstate", allowed::ANY_BUT_FATAL, |_| {
-            if state.is_null() {
-                return Err(Failure::Error("NULL FMUstate pointer".into()));
-            }
-            let Some(bytes) = slice(buf.cast::<u8>(), size) else {
-                return Err(Failure::Error("NULL serializedState with size > 0".into()));
-            };
-            let d: Dynamic<M::State> = deserialize_state(M::description(), bytes)?;
-            // SAFETY: `state` is non-NULL; a non-NULL `*state` was created by this FMU.
-            let existing = (*state).cast::<Dynamic<M::State>>();
-            if existing.is_null() {
-                *state = Box::into_raw(Box::new(d)).cast();
-            } else {
-                *existing = d;
-            }
-            Ok(OK)
-        })
+        with_instance::<M>(
+            c,
+            "fmi2DeSerializeFMUstate",
+            const { allowed::of("fmi2DeSerializeFMUstate") },
+            |_| {
+                if state.is_null() {
+                    return Err(Failure::Error("NULL FMUstate pointer".into()));
+                }
+                let Some(bytes) = slice(buf.cast::<u8>(), size) else {
+                    return Err(Failure::Error("NULL serializedState with size > 0".into()));
+                };
+                let d: Dynamic<M::State> = deserialize_state(M::description(), bytes)?;
+                // SAFETY: `state` is non-NULL; a non-NULL `*state` was created by this FMU.
+                let existing = (*state).cast::<Dynamic<M::State>>();
+                if existing.is_null() {
+                    *state = Box::into_raw(Box::new(d)).cast();
+                } else {
+                    *existing = d;
+                }
+                Ok(OK)
+            },
+        )
     }
 }
 
@@ -617,11 +656,16 @@ pub unsafe fn deserialize_fmu_state<M: Fmi2Model>(
 pub unsafe fn get_directional_derivative<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        with_instance::<M>(c, "fmi2GetDirectionalDerivative", allowed::GET, |_| {
-            Err(Failure::Error(
-                "not supported (providesDirectionalDerivative=\"false\")".into(),
-            ))
-        })
+        with_instance::<M>(
+            c,
+            "fmi2GetDirectionalDerivative",
+            const { allowed::of("fmi2GetDirectionalDerivative") },
+            |_| {
+                Err(Failure::Error(
+                    "not supported (providesDirectionalDerivative=\"false\")".into(),
+                ))
+            },
+        )
     }
 }
 
@@ -632,11 +676,16 @@ pub unsafe fn get_directional_derivative<M: Fmi2Model>(c: fmi2Component) -> fmi2
 pub unsafe fn set_real_input_derivatives<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        with_instance::<M>(c, "fmi2SetRealInputDerivatives", allowed::SET, |_| {
-            Err(Failure::Error(
-                "not supported (canInterpolateInputs=\"false\")".into(),
-            ))
-        })
+        with_instance::<M>(
+            c,
+            "fmi2SetRealInputDerivatives",
+            const { allowed::of("fmi2SetRealInputDerivatives") },
+            |_| {
+                Err(Failure::Error(
+                    "not supported (canInterpolateInputs=\"false\")".into(),
+                ))
+            },
+        )
     }
 }
 
@@ -650,7 +699,7 @@ pub unsafe fn get_real_output_derivatives<M: Fmi2Model>(c: fmi2Component) -> fmi
         with_instance::<M>(
             c,
             "fmi2GetRealOutputDerivatives",
-            allowed::OUTPUT_DERIVATIVES,
+            const { allowed::of("fmi2GetRealOutputDerivatives") },
             |_| {
                 Err(Failure::Error(
                     "not supported (maxOutputDerivativeOrder=\"0\")".into(),
@@ -672,7 +721,7 @@ pub unsafe fn do_step<M: Fmi2Model>(
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        with_instance::<M>(c, "fmi2DoStep", allowed::DO_STEP, |i| {
+        with_instance::<M>(c, "fmi2DoStep", const { allowed::of("fmi2DoStep") }, |i| {
             i.do_step(current_communication_point, communication_step_size)
         })
     }
@@ -684,7 +733,14 @@ pub unsafe fn do_step<M: Fmi2Model>(
 /// See the module docs.
 pub unsafe fn cancel_step<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
     // SAFETY: forwarded contract.
-    unsafe { with_instance::<M>(c, "fmi2CancelStep", allowed::NONE, |_| Ok(OK)) }
+    unsafe {
+        with_instance::<M>(
+            c,
+            "fmi2CancelStep",
+            const { allowed::of("fmi2CancelStep") },
+            |_| Ok(OK),
+        )
+    }
 }
 
 macro_rules! status_fn {
@@ -700,7 +756,7 @@ macro_rules! status_fn {
         ) -> fmi2Status {
             // SAFETY: forwarded contract.
             unsafe {
-                with_instance::<M>(c, $name, allowed::STATUS, |i| {
+                with_instance::<M>(c, $name, const { allowed::of($name) }, |i| {
                     if value.is_null() {
                         return Err(Failure::Error("NULL value pointer".into()));
                     }
@@ -735,11 +791,16 @@ pub unsafe fn get_integer_status<M: Fmi2Model>(
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        with_instance::<M>(c, "fmi2GetIntegerStatus", allowed::STATUS, |_| {
-            Err(Failure::Error(format!(
-                "status kind {kind} is not supported for fmi2Integer values"
-            )))
-        })
+        with_instance::<M>(
+            c,
+            "fmi2GetIntegerStatus",
+            const { allowed::of("fmi2GetIntegerStatus") },
+            |_| {
+                Err(Failure::Error(format!(
+                    "status kind {kind} is not supported for fmi2Integer values"
+                )))
+            },
+        )
     }
 }
 
@@ -754,10 +815,15 @@ pub unsafe fn get_string_status<M: Fmi2Model>(
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        with_instance::<M>(c, "fmi2GetStringStatus", allowed::STATUS, |_| {
-            Err(Failure::Error(format!(
-                "status kind {kind} is not supported for fmi2String values (no step is ever pending)"
-            )))
-        })
+        with_instance::<M>(
+            c,
+            "fmi2GetStringStatus",
+            const { allowed::of("fmi2GetStringStatus") },
+            |_| {
+                Err(Failure::Error(format!(
+                    "status kind {kind} is not supported for fmi2String values (no step is ever pending)"
+                )))
+            },
+        )
     }
 }

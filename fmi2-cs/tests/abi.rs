@@ -287,6 +287,123 @@ fn parameters_fixed_after_initialization() {
 }
 
 #[test]
+fn constants_are_readable_and_never_settable() {
+    let f = Fmu::new("constant");
+    // Instantiated: setting a constant is an error (no get yet: gets start in init mode).
+    assert_eq!(f.set_real(&[G], &[1.0]), ERROR);
+    assert!(
+        f.last_error().contains(
+            "fmi2SetReal: `g` (vr 7) is a constant (variability=\"constant\") and cannot be set"
+        ),
+        "{}",
+        f.last_error()
+    );
+    assert_eq!(f.setup(0.0, None), OK);
+    assert_eq!(f.enter_init(), OK);
+    // All or nothing: the valid u in the same call is not written either.
+    assert_eq!(f.set_real(&[U, G], &[3.0, 1.0]), ERROR);
+    assert_eq!(f.real(U), 0.0);
+    assert_eq!(f.real(G), 9.80665);
+    assert_eq!(f.exit_init(), OK);
+    assert_eq!(f.set_real(&[G], &[9.81]), ERROR);
+    assert!(f.last_error().contains("`g` (vr 7) is a constant"));
+    assert_eq!(f.real(G), 9.80665);
+    assert_eq!(f.step(0.0, 0.1), OK);
+    assert_eq!(f.real(G), 9.80665);
+    // The XML declares it as a local constant with its value.
+    let xml = <Toy as fmi2_cs::Fmi2Model>::description().to_xml();
+    assert!(
+        xml.contains(r#"name="g" valueReference="7""#)
+            && xml.contains(r#"causality="local" variability="constant" initial="exact""#),
+        "{xml}"
+    );
+}
+
+#[test]
+fn status_functions_follow_the_state_table() {
+    use fmi2_cs::sys::{fmi2StatusKind_fmi2LastSuccessfulTime, fmi2StatusKind_fmi2Terminated};
+    let f = Fmu::new("status");
+    let mut r = 0.0;
+    let mut b = 0;
+    // SAFETY: live component, valid out pointers.
+    unsafe {
+        assert_eq!(
+            fmi2GetRealStatus(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut r),
+            ERROR
+        );
+    }
+    assert!(
+        f.log
+            .contains("fmi2GetRealStatus: illegal call sequence (state Instantiated)")
+    );
+    assert_eq!(f.setup(0.0, None), OK);
+    assert_eq!(f.enter_init(), OK);
+    // SAFETY: as above.
+    unsafe {
+        assert_eq!(
+            fmi2GetBooleanStatus(f.c, fmi2StatusKind_fmi2Terminated, &mut b),
+            ERROR
+        );
+    }
+    assert!(
+        f.log
+            .contains("fmi2GetBooleanStatus: illegal call sequence (state InitializationMode)")
+    );
+    assert_eq!(f.exit_init(), OK);
+    assert_eq!(f.step(0.0, 0.25), OK);
+    // SAFETY: as above.
+    unsafe {
+        assert_eq!(
+            fmi2GetRealStatus(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut r),
+            OK
+        );
+        assert_eq!(
+            fmi2GetBooleanStatus(f.c, fmi2StatusKind_fmi2Terminated, &mut b),
+            OK
+        );
+    }
+    assert_eq!((r, b), (0.25, 0));
+    // A model error puts the instance in the Error state, where the standard allows no
+    // status query (only gets for diagnostics, FMU state, reset, free).
+    assert_eq!(f.set_real(&[U], &[-999.0]), OK);
+    assert_eq!(f.step(0.25, 0.25), ERROR);
+    // SAFETY: as above.
+    unsafe {
+        assert_eq!(
+            fmi2GetRealStatus(f.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut r),
+            ERROR
+        );
+    }
+    assert!(
+        f.log
+            .contains("fmi2GetRealStatus: illegal call sequence (state Error)")
+    );
+    assert_eq!(f.get_real(&[U, X]).0, OK);
+    assert_eq!(f.reset(), OK);
+}
+
+#[test]
+fn fmu_states_can_be_freed_after_a_fatal_error() {
+    let f = Fmu::new(fmi2_cs::PANIC_ON_STEP_INSTANCE_NAME);
+    assert_eq!(f.setup(0.0, None), OK);
+    assert_eq!(f.enter_init(), OK);
+    assert_eq!(f.exit_init(), OK);
+    let mut st: fmi2FMUstate = ptr::null_mut();
+    // SAFETY: live component, valid out pointer.
+    unsafe {
+        assert_eq!(fmi2GetFMUstate(f.c, &mut st), OK);
+    }
+    assert_eq!(f.step(0.0, 0.1), FATAL);
+    // SAFETY: as above; the state came from this FMU.
+    unsafe {
+        assert_eq!(fmi2GetFMUstate(f.c, &mut st), ERROR);
+        assert_eq!(fmi2SetFMUstate(f.c, st), ERROR);
+        assert_eq!(fmi2FreeFMUstate(f.c, &mut st), OK);
+    }
+    assert!(st.is_null());
+}
+
+#[test]
 fn lazy_outputs_in_initialization_mode() {
     let f = Fmu::new("lazy");
     assert_eq!(f.setup(0.0, None), OK);
@@ -508,27 +625,46 @@ fn serialized_state_rejections() {
     let mut b = blob.clone();
     b.push(0);
     reject(&b, "trailing bytes");
-    // a payload with the wrong value counts (GUID and framing right)
+    // one flipped byte anywhere after the GUID (lengths, payload, checksum) is detected
     let guid_len = u32::from_le_bytes(blob[12..16].try_into().unwrap()) as usize;
     let header = 16 + guid_len + 8;
-    let mut payload = blob[header..].to_vec();
+    for i in header..blob.len() {
+        let mut b = blob.clone();
+        b[i] ^= 0x10;
+        let mut o = ptr::null_mut();
+        assert_eq!(f.deserialize(&b, &mut o), ERROR, "byte {i}");
+        assert!(o.is_null());
+    }
+    let mut b = blob.clone();
+    b[header + 3] ^= 0x01;
+    reject(&b, "checksum mismatch");
+    // A re-framed blob with a valid checksum (the documented FNV-1a 64).
+    let frame = |payload: &[u8]| {
+        let mut b = blob[..16 + guid_len].to_vec();
+        b.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+        b.extend_from_slice(payload);
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for &x in &b {
+            h = (h ^ u64::from(x)).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+        b.extend_from_slice(&h.to_le_bytes());
+        b
+    };
+    let payload = blob[header..blob.len() - 8].to_vec();
+    assert_eq!(frame(&payload), blob, "framing as documented");
+    // a payload with the wrong value counts (GUID, framing and checksum right)
+    let mut payload = payload;
     // postcard: machine (1 byte varint), start_time f64, stop_time Option (1 byte: None),
     // time f64, then the reals length varint
     let reals_len_at = 1 + 8 + 1 + 8;
-    assert_eq!(payload[reals_len_at], 7);
-    payload[reals_len_at] = 6;
-    payload.remove(reals_len_at + 1); // drop 8 bytes of one real
-    for _ in 0..7 {
-        payload.remove(reals_len_at + 1);
+    assert_eq!(payload[reals_len_at], 8);
+    payload[reals_len_at] = 7;
+    for _ in 0..8 {
+        payload.remove(reals_len_at + 1); // drop the 8 bytes of one real
     }
-    let mut b = blob[..16 + guid_len].to_vec();
-    b.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-    b.extend_from_slice(&payload);
-    reject(&b, "value counts");
+    reject(&frame(&payload), "value counts");
     // garbage payload
-    let mut b = blob[..16 + guid_len].to_vec();
-    b.extend_from_slice(&3u64.to_le_bytes());
-    b.extend_from_slice(&[0xff, 0xff, 0xff]);
+    let b = frame(&[0xff, 0xff, 0xff]);
     reject(&b, "corrupt");
     assert_eq!(f.free_state(&mut s), OK);
 }

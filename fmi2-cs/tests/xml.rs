@@ -21,7 +21,7 @@ fn toy_xml_parses_with_fmi_schema() {
     assert_eq!(parsed.model_name, "toy");
     let cs = parsed.co_simulation.as_ref().expect("CoSimulation");
     assert_eq!(cs.model_identifier, "toy");
-    assert_eq!(parsed.model_variables.variables.len(), 10);
+    assert_eq!(parsed.model_variables.variables.len(), 11);
     assert_eq!(parsed.model_structure.outputs.unknowns.len(), 2);
 }
 

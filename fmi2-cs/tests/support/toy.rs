@@ -14,6 +14,7 @@ pub const K: u32 = 3; // parameter, [0, 10]
 pub const X0: u32 = 4; // parameter
 pub const X: u32 = 5; // output: state
 pub const XMAX: u32 = 6; // parameter: discard when |x| > xmax
+pub const G: u32 = 7; // constant (variability="constant")
 // Integer vrs
 pub const SUBSTEPS: u32 = 0;
 // Boolean vrs
@@ -57,6 +58,11 @@ pub static DESC: LazyLock<ModelDescription> = LazyLock::new(|| {
             .unit("N")
             .start(1000.0)
             .min(0.0),
+    )
+    .real(
+        RealVar::constant("g", G, "Standard gravity (a constant: never settable)")
+            .unit("m/s2")
+            .start(9.80665),
     )
     .integer(
         IntegerVar::parameter("substeps", SUBSTEPS, "Euler sub-steps per step")
