@@ -151,9 +151,32 @@ fn panic_instance(fmu: &Fmu) {
     i.free();
 }
 
+/// Keeps the FMU's shared library mapped after the importer's dlclose (RTLD_NODELETE).
+///
+/// Each FMU builds its model description once, in a `LazyLock` static (about 90 KB per FMU,
+/// never dropped: Rust does not run destructors of statics). When the library is unmapped,
+/// the only pointers to those blocks vanish with its data segment and valgrind counts them
+/// as "definitely lost" although nothing leaks per instance or per call. Pinning the
+/// library keeps them "still reachable"; a real leak (an instance, an FMU state, a log
+/// message) has no pointer anywhere and is still reported.
+fn pin(fmu: &Fmu) {
+    let path = std::ffi::CString::new(fmu.library_path().into_os_string().into_encoded_bytes())
+        .expect("path without NUL");
+    // SAFETY: a NUL-terminated path of a library that is already loaded (no initializers
+    // run again); the handle is deliberately never closed.
+    let h = unsafe { libc::dlopen(path.as_ptr(), libc::RTLD_NOW | libc::RTLD_NODELETE) };
+    assert!(
+        !h.is_null(),
+        "dlopen({}) failed",
+        fmu.library_path().display()
+    );
+}
+
 #[test]
 fn a_c_abi_session_that_valgrind_finds_clean() {
     let (p, c) = (Fmu::load(plant::ID), Fmu::load(controller::ID));
+    pin(&p);
+    pin(&c);
     {
         let (pi, ci) = paper_instances(&p, &c, controller::MODE_FTDSMC, "-memcheck");
         let samples = ClosedLoop::new(pi, ci, H).run(STEPS).unwrap();
