@@ -40,7 +40,7 @@ fn make_loop(p: &Fmu, c: &Fmu, i: usize, tag: &str) -> Loop {
     assert_eq!(pi.exit_init(), OK);
     let ci = c.instantiate(&format!("controller-{tag}-{i}"));
     assert_eq!(ci.enter_init(0.0, None), OK);
-    let mode = if i % 2 == 0 {
+    let mode = if i.is_multiple_of(2) {
         controller::MODE_FTDSMC
     } else {
         controller::MODE_PD
