@@ -660,6 +660,7 @@ impl ModelDescriptionBuilder {
             default_experiment: self.default_experiment,
             extra_units: self.extra_units,
             output_reals: Vec::new(),
+            checks: Checks::default(),
             by_vr,
             guid: String::new(),
             xml: String::new(),
@@ -670,11 +671,128 @@ impl ModelDescriptionBuilder {
             .filter(|v| v.causality == Causality::Output && v.var_type() == VarType::Real)
             .map(|v| v.vr)
             .collect();
+        md.checks = Checks::new(&md);
         let placeholder = md.render_xml("{00000000-0000-0000-0000-000000000000}");
         let uuid = uuid::Uuid::new_v5(&GUID_NAMESPACE, placeholder.as_bytes());
         md.guid = format!("{{{}}}", uuid.hyphenated());
         md.xml = md.render_xml(&md.guid);
         md
+    }
+}
+
+/// What `fmi2SetReal` checks for one Real variable, precomputed by
+/// [`ModelDescriptionBuilder::build`]: `x` may be set in machine state `s` iff
+/// `settable & s.bit() != 0 && lo <= x && x <= hi`.
+///
+/// `lo`/`hi` are `min`/`max`, or `-f64::MAX`/`f64::MAX` when absent (so NaN and +-inf
+/// always fail the comparison: the finiteness check is folded in); `positive()` raises
+/// `lo` to the smallest positive double (`x > 0` <=> `x >= 5e-324`, and -0.0 fails).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct RealCheck {
+    pub settable: u16,
+    pub lo: f64,
+    pub hi: f64,
+}
+
+/// The Integer counterpart of [`RealCheck`] (`lo`/`hi` are `i32::MIN`/`i32::MAX` when
+/// absent).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct IntegerCheck {
+    pub settable: u16,
+    pub lo: i32,
+    pub hi: i32,
+}
+
+/// Dense per-type tables indexed by value reference, used by the success paths of
+/// `fmi2Set*` / `fmi2Get*` (a failure re-runs the descriptive checks to build the message).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Checks {
+    pub real: Vec<RealCheck>,
+    pub integer: Vec<IntegerCheck>,
+    /// The machine-state mask in which each Boolean may be set.
+    pub boolean: Vec<u16>,
+    /// Per type (`VarType::index`), per vr: is it an output.
+    pub is_output: [Vec<bool>; 4],
+    /// The Real outputs as runs of consecutive value references `start..end`.
+    pub real_output_runs: Vec<(usize, usize)>,
+}
+
+impl Checks {
+    fn new(md: &ModelDescription) -> Checks {
+        use crate::instance::MachineState as S;
+        let settable = |c: Causality| match c {
+            Causality::Output | Causality::Constant => 0,
+            Causality::Parameter => S::Instantiated.bit() | S::InitializationMode.bit(),
+            Causality::Input => {
+                S::Instantiated.bit() | S::InitializationMode.bit() | S::StepComplete.bit()
+            }
+        };
+        let n = |t: VarType| md.by_vr[t.index()].len();
+        let mut c = Checks {
+            real: vec![
+                RealCheck {
+                    settable: 0,
+                    lo: 0.0,
+                    hi: 0.0
+                };
+                n(VarType::Real)
+            ],
+            integer: vec![
+                IntegerCheck {
+                    settable: 0,
+                    lo: 0,
+                    hi: 0
+                };
+                n(VarType::Integer)
+            ],
+            boolean: vec![0; n(VarType::Boolean)],
+            is_output: [
+                VarType::Real,
+                VarType::Integer,
+                VarType::Boolean,
+                VarType::String,
+            ]
+            .map(|t| vec![false; n(t)]),
+            real_output_runs: Vec::new(),
+        };
+        for v in &md.variables {
+            let i = v.vr as usize;
+            c.is_output[v.var_type().index()][i] = v.causality == Causality::Output;
+            let settable = settable(v.causality);
+            match &v.kind {
+                Kind::Real {
+                    min, max, positive, ..
+                } => {
+                    let mut lo = min.unwrap_or(-f64::MAX);
+                    if *positive {
+                        lo = lo.max(f64::from_bits(1));
+                    }
+                    c.real[i] = RealCheck {
+                        settable,
+                        lo,
+                        hi: max.unwrap_or(f64::MAX),
+                    };
+                }
+                Kind::Integer { min, max, .. } => {
+                    c.integer[i] = IntegerCheck {
+                        settable,
+                        lo: min.unwrap_or(i32::MIN),
+                        hi: max.unwrap_or(i32::MAX),
+                    };
+                }
+                Kind::Boolean { .. } => c.boolean[i] = settable,
+                Kind::String { .. } => {}
+            }
+        }
+        let mut vrs: Vec<usize> = md.output_reals.iter().map(|&v| v as usize).collect();
+        vrs.sort_unstable();
+        for vr in vrs {
+            match c.real_output_runs.last_mut() {
+                Some((_, end)) if *end == vr => *end += 1,
+                _ => c.real_output_runs.push((vr, vr + 1)),
+            }
+        }
+        c
     }
 }
 
@@ -698,6 +816,7 @@ pub struct ModelDescription {
     extra_units: Vec<(String, BaseUnit)>,
     by_vr: [Vec<usize>; 4],
     output_reals: Vec<u32>,
+    checks: Checks,
     guid: String,
     xml: String,
 }
@@ -753,6 +872,10 @@ impl ModelDescription {
     /// Value references of the Real outputs.
     pub fn real_outputs(&self) -> &[u32] {
         &self.output_reals
+    }
+    /// The precomputed per-vr check tables of the set/get fast paths.
+    pub(crate) fn checks(&self) -> &Checks {
+        &self.checks
     }
     /// Number of variables of type `t`.
     pub fn count(&self, t: VarType) -> usize {

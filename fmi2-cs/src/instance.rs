@@ -40,7 +40,7 @@ pub enum MachineState {
 }
 
 impl MachineState {
-    const fn bit(self) -> u16 {
+    pub(crate) const fn bit(self) -> u16 {
         1 << self as u16
     }
 }
@@ -415,14 +415,26 @@ impl<M: Fmi2Model> Instance<M> {
             return Ok(());
         }
         // Never hand NaN/inf outputs to the host: a model that produced one is an error.
+        // Checked once per refresh, over runs of consecutive output vrs (a branch-free
+        // reduction); only a failure looks for the first offending output in vr order.
         let desc = M::description();
-        for &vr in desc.real_outputs() {
-            let x = self.d.values.reals[vr as usize];
-            if !x.is_finite() {
-                let name = desc.variable(VarType::Real, vr).map_or("?", |v| v.name());
-                return err(format!(
-                    "the model computed a non-finite output `{name}` (vr {vr}) = {x}"
-                ));
+        let reals = &self.d.values.reals;
+        let all_finite = desc
+            .checks()
+            .real_output_runs
+            .iter()
+            .fold(true, |ok, &(a, b)| {
+                reals[a..b].iter().fold(ok, |ok, x| ok & x.is_finite())
+            });
+        if !all_finite {
+            for &vr in desc.real_outputs() {
+                let x = reals[vr as usize];
+                if !x.is_finite() {
+                    let name = desc.variable(VarType::Real, vr).map_or("?", |v| v.name());
+                    return err(format!(
+                        "the model computed a non-finite output `{name}` (vr {vr}) = {x}"
+                    ));
+                }
             }
         }
         self.d.outputs_dirty = false;
@@ -430,12 +442,13 @@ impl<M: Fmi2Model> Instance<M> {
     }
 
     /// Checks that every vr is a known `t` variable; returns whether any is an output.
+    #[inline]
     fn check_get(&self, t: VarType, vrs: &[u32]) -> Result<bool, Failure> {
-        let desc = M::description();
+        let is_output = &M::description().checks().is_output[t as usize];
         let mut any_output = false;
         for &vr in vrs {
-            match desc.variable(t, vr) {
-                Some(v) => any_output |= v.causality() == Causality::Output,
+            match is_output.get(vr as usize) {
+                Some(&o) => any_output |= o,
                 None => return err(unknown_vr(t, vr)),
             }
         }
@@ -519,7 +532,29 @@ impl<M: Fmi2Model> Instance<M> {
         self.d.outputs_dirty = true;
     }
 
+    /// Fast path: per value one table lookup, a state-mask test and one range compare
+    /// (see `RealCheck`); any failure re-runs the descriptive checks for the message.
     pub fn set_real(&mut self, vrs: &[u32], x: &[f64]) -> Res {
+        let checks = &M::description().checks().real;
+        let bit = self.d.machine.bit();
+        for (&vr, &xi) in vrs.iter().zip(x) {
+            match checks.get(vr as usize) {
+                Some(c) if c.settable & bit != 0 && xi >= c.lo && xi <= c.hi => {}
+                _ => return self.set_real_slow(vrs, x),
+            }
+        }
+        let reals = &mut self.d.values.reals;
+        for (&vr, &xi) in vrs.iter().zip(x) {
+            reals[vr as usize] = xi;
+        }
+        self.mark_set();
+        Ok(OK)
+    }
+
+    /// The descriptive checks of `fmi2SetReal` (they name the variable and the problem).
+    #[cold]
+    #[inline(never)]
+    fn set_real_slow(&mut self, vrs: &[u32], x: &[f64]) -> Res {
         for (&vr, &x) in vrs.iter().zip(x) {
             let v = self.check_settable(VarType::Real, vr)?;
             let Kind::Real {
@@ -551,6 +586,25 @@ impl<M: Fmi2Model> Instance<M> {
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], x: &[i32]) -> Res {
+        let checks = &M::description().checks().integer;
+        let bit = self.d.machine.bit();
+        for (&vr, &xi) in vrs.iter().zip(x) {
+            match checks.get(vr as usize) {
+                Some(c) if c.settable & bit != 0 && xi >= c.lo && xi <= c.hi => {}
+                _ => return self.set_integer_slow(vrs, x),
+            }
+        }
+        let integers = &mut self.d.values.integers;
+        for (&vr, &xi) in vrs.iter().zip(x) {
+            integers[vr as usize] = xi;
+        }
+        self.mark_set();
+        Ok(OK)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn set_integer_slow(&mut self, vrs: &[u32], x: &[i32]) -> Res {
         for (&vr, &x) in vrs.iter().zip(x) {
             let v = self.check_settable(VarType::Integer, vr)?;
             let Kind::Integer { min, max, .. } = &v.kind else {
@@ -573,8 +627,13 @@ impl<M: Fmi2Model> Instance<M> {
     }
 
     pub fn set_boolean(&mut self, vrs: &[u32], x: &[sys::fmi2Boolean]) -> Res {
+        let checks = &M::description().checks().boolean;
+        let bit = self.d.machine.bit();
         for &vr in vrs {
-            self.check_settable(VarType::Boolean, vr)?;
+            if checks.get(vr as usize).is_none_or(|&m| m & bit == 0) {
+                // the descriptive check names the variable and the problem
+                self.check_settable(VarType::Boolean, vr)?;
+            }
         }
         for (&vr, &x) in vrs.iter().zip(x) {
             self.d.values.booleans[vr as usize] = x != 0;
@@ -622,25 +681,43 @@ impl<M: Fmi2Model> Instance<M> {
         {
             return err(format!("a step from {t} by {h} goes past stopTime {stop}"));
         }
-        let Some(state) = &self.d.model else {
+        let d = &mut self.d;
+        let Some(model) = &mut d.model else {
             return err("no model state (not initialized)".into());
         };
         if self.panic_on_step {
             panic!("test panic: instance name is {PANIC_ON_STEP_INSTANCE_NAME:?}");
         }
-        let scratch = match &mut self.step_scratch {
-            Some(s) => {
-                s.clone_from(state);
-                s
-            }
-            none => none.insert(state.clone()),
-        };
-        match M::do_step(scratch, &self.d.values, t, h) {
-            Ok(()) => {
-                let d = &mut self.d;
-                if let Some(m) = &mut d.model {
-                    std::mem::swap(m, scratch);
+        // Step the committed state in place. Unless the model guarantees that a failed step
+        // leaves its state unchanged, back it up first (one copy per step) and put it back
+        // on failure; either way the state after a failed step is the one before it.
+        let backup = if M::STEP_LEAVES_STATE_ON_ERROR && !cfg!(debug_assertions) {
+            None
+        } else {
+            Some(match &mut self.step_scratch {
+                Some(s) => {
+                    s.clone_from(model);
+                    s
                 }
+                none => none.insert(model.clone()),
+            })
+        };
+        let r = M::do_step(model, &d.values, t, h);
+        if r.is_err()
+            && let Some(backup) = backup
+        {
+            if M::STEP_LEAVES_STATE_ON_ERROR {
+                // debug builds: check the model's promise (a panic here is fmi2Fatal)
+                let (a, b) = (postcard::to_stdvec(&*model), postcard::to_stdvec(&*backup));
+                assert!(
+                    a.is_ok() && a == b,
+                    "Fmi2Model::STEP_LEAVES_STATE_ON_ERROR is true but a failed do_step changed the state"
+                );
+            }
+            std::mem::swap(model, backup);
+        }
+        match r {
+            Ok(()) => {
                 d.time = t + h;
                 d.last_successful_time = d.time;
                 d.outputs_dirty = true;

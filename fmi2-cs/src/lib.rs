@@ -95,8 +95,10 @@
 //!   outputs dirty; the next get of an output recomputes them once (in initialization mode
 //!   through `initialize` into a scratch state that is not committed). Gets of inputs and
 //!   parameters return the stored value.
-//! * **Steps are transactional**: the layer steps a copy of the model state and commits it
-//!   only on success. The success paths of `fmi2SetReal`, `fmi2GetReal` and `fmi2DoStep` do
+//! * **Steps are transactional**: a failed step leaves the model state as it was before
+//!   it (the layer steps the state in place after backing it up, and restores the backup on
+//!   failure; a model whose `do_step` is itself transactional can declare
+//!   `Fmi2Model::STEP_LEAVES_STATE_ON_ERROR` and skip the copy). The success paths of `fmi2SetReal`, `fmi2GetReal` and `fmi2DoStep` do
 //!   not allocate when logging is off (tested with a counting allocator).
 //! * **Logging**: categories `logEvents`, `logStatusWarning`, `logStatusDiscard`,
 //!   `logStatusError`, `logStatusFatal`, `logAll` plus the model's. Errors, discards and
@@ -155,8 +157,17 @@ pub trait Fmi2Model: Sized + 'static {
     /// input changed, a step, or a state restore. Must not allocate.
     fn update_outputs(state: &Self::State, values: &mut Values, time: f64) -> Result<(), String>;
     /// Advance the internal state over `[t, t + h]` with the inputs held. Must not allocate.
-    /// On `Err` the layer discards the changes (it steps a copy).
+    /// On `Err` the layer discards the changes: it backs the state up before the step and
+    /// restores it on failure (unless [`Self::STEP_LEAVES_STATE_ON_ERROR`] is `true`).
     fn do_step(state: &mut Self::State, values: &Values, t: f64, h: f64) -> Result<(), StepError>;
+    /// `true` promises that [`Self::do_step`] is itself transactional: when it returns `Err`,
+    /// `state` is exactly what it was before the call (e.g. the model computes into locals
+    /// and commits only on success). The layer then steps the state in place without the
+    /// per-step backup copy. Debug builds still take the backup and check the promise on
+    /// every failed step (a broken promise panics, i.e. `fmi2Fatal`); release builds trust
+    /// it. Default `false`: the layer backs the state up (one copy per step), which is
+    /// always correct.
+    const STEP_LEAVES_STATE_ON_ERROR: bool = false;
 }
 
 /// Why a step failed.
