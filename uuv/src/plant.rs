@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 use crate::Vector5;
 use crate::error::{ModelError, check_finite};
 use crate::scenario::Disturbance;
-use crate::vehicle::{Vehicle, VehicleParams, j_dot, j_matrix};
+use crate::vehicle::{Attitude, Vehicle, VehicleParams, check_attitude};
 
 /// Plant configuration: the true vehicle, the ocean disturbance and the integrator's maximum
 /// internal step.
@@ -82,12 +82,17 @@ impl Plant {
         state: &PlantState,
         tau: &Vector5,
     ) -> Result<PlantState, ModelError> {
-        let j = j_matrix(&state.eta)?;
-        let tau_total = tau + self.disturbance.at(t);
-        Ok(PlantState {
-            eta: j * state.nu,
-            nu: self.vehicle.nu_dot(&state.eta, &state.nu, &tau_total),
-        })
+        let att = Attitude::new(&state.eta)?;
+        Ok(self.derivative_at(&att, state, &(tau + self.disturbance.at(t))))
+    }
+
+    /// Eqs. 1-2 with the attitude's sin/cos evaluated and `tau_total` including the
+    /// disturbance: eta_dot = J nu, nu_dot = M'^-1 (tau_total - C' nu - D' nu - g').
+    fn derivative_at(&self, att: &Attitude, state: &PlantState, tau_total: &Vector5) -> PlantState {
+        PlantState {
+            eta: att.j() * state.nu,
+            nu: self.vehicle.nu_dot_at(att, &state.nu, tau_total),
+        }
     }
 
     /// The outputs at time t with `tau` currently applied (eta_ddot depends on tau).
@@ -97,16 +102,17 @@ impl Plant {
         state: &PlantState,
         tau: &Vector5,
     ) -> Result<PlantOutputs, ModelError> {
-        let d = self.derivative(t, state, tau)?;
-        let j = j_matrix(&state.eta)?;
+        let att = Attitude::new(&state.eta)?;
+        let tau_d = self.disturbance.at(t);
+        let d = self.derivative_at(&att, state, &(tau + tau_d));
         // eta_ddot = J nu_dot + J_dot nu (time derivative of eq. 1).
-        let eta_ddot = j * d.nu + j_dot(&state.eta, &d.eta)? * state.nu;
+        let eta_ddot = att.j() * d.nu + att.j_dot(&d.eta) * state.nu;
         let out = PlantOutputs {
             eta: state.eta,
             nu: state.nu,
             eta_dot: d.eta,
             eta_ddot,
-            tau_d: self.disturbance.at(t),
+            tau_d,
         };
         check_finite(&out.eta_ddot, "eta_ddot")?;
         Ok(out)
@@ -130,12 +136,13 @@ impl Plant {
         check_finite(&x.eta, "eta")?;
         check_finite(&x.nu, "nu")?;
         // Reject a step that ends on the singularity, so the next evaluation cannot fail.
-        j_matrix(&x.eta)?;
+        check_attitude(&x.eta)?;
         *state = x;
         Ok(())
     }
 
-    /// One classical fourth-order Runge-Kutta step.
+    /// One classical fourth-order Runge-Kutta step. k2 and k3 share the stage time t + dt/2,
+    /// so the disturbance is evaluated three times, not four.
     fn rk4(
         &self,
         t: f64,
@@ -147,10 +154,14 @@ impl Plant {
             eta: a.eta + k.eta * c,
             nu: a.nu + k.nu * c,
         };
-        let k1 = self.derivative(t, x, tau)?;
-        let k2 = self.derivative(t + 0.5 * dt, &add(x, &k1, 0.5 * dt), tau)?;
-        let k3 = self.derivative(t + 0.5 * dt, &add(x, &k2, 0.5 * dt), tau)?;
-        let k4 = self.derivative(t + dt, &add(x, &k3, dt), tau)?;
+        let stage = |x: &PlantState, tau_total: &Vector5| -> Result<PlantState, ModelError> {
+            Ok(self.derivative_at(&Attitude::new(&x.eta)?, x, tau_total))
+        };
+        let tau_mid = tau + self.disturbance.at(t + 0.5 * dt);
+        let k1 = stage(x, &(tau + self.disturbance.at(t)))?;
+        let k2 = stage(&add(x, &k1, 0.5 * dt), &tau_mid)?;
+        let k3 = stage(&add(x, &k2, 0.5 * dt), &tau_mid)?;
+        let k4 = stage(&add(x, &k3, dt), &(tau + self.disturbance.at(t + dt)))?;
         Ok(PlantState {
             eta: x.eta + (k1.eta + (k2.eta + k3.eta) * 2.0 + k4.eta) * (dt / 6.0),
             nu: x.nu + (k1.nu + (k2.nu + k3.nu) * 2.0 + k4.nu) * (dt / 6.0),

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::Vector5;
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_1_SQRT_2, PI};
 
 /// The body-frame disturbance tau'_d(t) of eq. 29 [N, N, N, N.m, N.m], with an on/off switch
 /// and a scale factor.
@@ -23,18 +23,43 @@ impl Default for Disturbance {
     }
 }
 
+/// sin(pi/6) = cos(pi/3) and cos(pi/6) = sin(pi/3) = sqrt(3)/2 (correctly rounded).
+const SIN_PI_6: f64 = 0.5;
+const COS_PI_6: f64 = 0.866_025_403_784_438_6;
+
 impl Disturbance {
-    /// tau'_d(t) (eq. 29).
+    /// tau'_d(t) (eq. 29):
+    ///
+    /// ```text
+    ///     [2 + 6 sin(4t - pi/3), 3 + 2 cos(2t - pi/6), 5 + 4 sin(3t - pi/4),
+    ///      4 + 2 cos(t/2 - pi/4), 3 + 2 sin(t/2 + pi/6)]
+    /// ```
+    ///
+    /// evaluated with two libm calls instead of five: the surge term as printed, the others
+    /// from one `sin_cos(t/2)`, the angles t, 2t by the double-angle formulas, 3t = 2t + t and
+    /// the constant phases by angle addition (agrees with the direct formula to ~1e-14; see
+    /// the tests).
     pub fn at(&self, t: f64) -> Vector5 {
         if !self.enabled {
             return Vector5::zeros();
         }
+        // sin(2a) = 2 sin a cos a, cos(2a) = (cos a - sin a)(cos a + sin a).
+        let double = |(s, c): (f64, f64)| (2.0 * s * c, (c - s) * (c + s));
+        let (s_half, c_half) = (0.5 * t).sin_cos();
+        let (s1, c1) = double((s_half, c_half));
+        let (s2, c2) = double((s1, c1));
+        // sin(3t) = sin 2t cos t + cos 2t sin t, cos(3t) = cos 2t cos t - sin 2t sin t.
+        let (s3, c3) = (s2 * c1 + c2 * s1, c2 * c1 - s2 * s1);
         Vector5::new(
             2.0 + 6.0 * (4.0 * t - PI / 3.0).sin(),
-            3.0 + 2.0 * (2.0 * t - PI / 6.0).cos(),
-            5.0 + 4.0 * (3.0 * t - PI / 4.0).sin(),
-            4.0 + 2.0 * (0.5 * t - PI / 4.0).cos(),
-            3.0 + 2.0 * (0.5 * t + PI / 6.0).sin(),
+            // cos(2t - pi/6) = cos 2t cos(pi/6) + sin 2t sin(pi/6)
+            3.0 + 2.0 * (c2 * COS_PI_6 + s2 * SIN_PI_6),
+            // sin(3t - pi/4) = (sin 3t - cos 3t) / sqrt 2
+            5.0 + 4.0 * ((s3 - c3) * FRAC_1_SQRT_2),
+            // cos(t/2 - pi/4) = (cos t/2 + sin t/2) / sqrt 2
+            4.0 + 2.0 * ((c_half + s_half) * FRAC_1_SQRT_2),
+            // sin(t/2 + pi/6) = sin t/2 cos(pi/6) + cos t/2 sin(pi/6)
+            3.0 + 2.0 * (s_half * COS_PI_6 + c_half * SIN_PI_6),
         ) * self.scale
     }
 }
@@ -66,7 +91,8 @@ impl PaperReference {
     pub fn sample(&self, t: f64) -> ReferenceSample {
         let w = self.w;
         let (s, c) = (w * t).sin_cos();
-        let (s2, c2) = (2.0 * w * t).sin_cos();
+        // sin(2wt), cos(2wt) by the double-angle formulas.
+        let (s2, c2) = (2.0 * s * c, (c - s) * (c + s));
         let (w2, ww) = (2.0 * w, w * w);
         // Every entry is a*sin(wt) + b*cos(wt) except y = cos(2wt).
         let lin = |a: f64, b: f64| (a * s + b * c, w * (a * c - b * s), -ww * (a * s + b * c));
@@ -106,6 +132,63 @@ mod tests {
             assert!((d1 - r.eta_d_dot).abs().max() < 1e-8);
             assert!((d2 - r.eta_d_ddot).abs().max() < 1e-8);
         }
+    }
+
+    /// Eq. 29 as printed, one libm call per term.
+    fn eq_29(t: f64) -> Vector5 {
+        Vector5::new(
+            2.0 + 6.0 * (4.0 * t - PI / 3.0).sin(),
+            3.0 + 2.0 * (2.0 * t - PI / 6.0).cos(),
+            5.0 + 4.0 * (3.0 * t - PI / 4.0).sin(),
+            4.0 + 2.0 * (0.5 * t - PI / 4.0).cos(),
+            3.0 + 2.0 * (0.5 * t + PI / 6.0).sin(),
+        )
+    }
+
+    /// Eq. 29 with the phases expanded and libm's sin/cos of the exact angles t/2, t, 2t
+    /// (3t = 2t + t by angle addition, as 3t itself is rounded): free of the rounding of
+    /// k t - phase that [`eq_29`] has, so it checks the double-angle chain alone.
+    fn eq_29_expanded(t: f64) -> Vector5 {
+        let sc = |x: f64| x.sin_cos();
+        let ((s2, c2), (s1, c1), (sh, ch)) = (sc(2.0 * t), sc(t), sc(0.5 * t));
+        let (s3, c3) = (s2 * c1 + c2 * s1, c2 * c1 - s2 * s1);
+        let (sp6, cp6) = (PI / 6.0).sin_cos();
+        let (sp4, cp4) = (PI / 4.0).sin_cos();
+        Vector5::new(
+            2.0 + 6.0 * (4.0 * t - PI / 3.0).sin(),
+            3.0 + 2.0 * (c2 * cp6 + s2 * sp6),
+            5.0 + 4.0 * (s3 * cp4 - c3 * sp4),
+            4.0 + 2.0 * (ch * cp4 + sh * sp4),
+            3.0 + 2.0 * (sh * cp6 + ch * sp6),
+        )
+    }
+
+    #[test]
+    fn phase_constants_are_correctly_rounded() {
+        assert_eq!(COS_PI_6, 3f64.sqrt() / 2.0);
+        assert!((COS_PI_6 - (PI / 6.0).cos()).abs() <= f64::EPSILON);
+        assert!((SIN_PI_6 - (PI / 6.0).sin()).abs() <= f64::EPSILON);
+    }
+
+    #[test]
+    fn disturbance_by_angle_addition_matches_eq_29() {
+        let d = Disturbance::default();
+        let (mut worst, mut worst_printed) = (0.0f64, 0.0f64);
+        for k in 0..=1_000_000 {
+            let t = k as f64 * 1e-3 + 1e-7 * (k % 7) as f64;
+            let fast = d.at(t);
+            // The 4t term is libm's sine of the printed argument, bit for bit.
+            assert_eq!(fast[0], eq_29(t)[0], "t = {t}");
+            worst = worst.max((fast - eq_29_expanded(t)).abs().max());
+            // As printed, 2t - pi/6 etc. are rounded to an ulp of k t (2.3e-13 for 3t at
+            // t = 1000) before the sine: allow that rounding times the amplitude.
+            let printed = (fast - eq_29(t)).abs().max();
+            let arg_rounding = 4.0 * (3.0 * t).max(1.0) * f64::EPSILON;
+            assert!(printed <= 1e-14 + arg_rounding, "t = {t}: {printed:e}");
+            worst_printed = worst_printed.max(printed);
+        }
+        assert!(worst < 1e-14, "max deviation {worst:e}");
+        println!("max |fast - eq. 29| {worst:e} (expanded), {worst_printed:e} (as printed)");
     }
 
     #[test]

@@ -165,8 +165,18 @@ impl Vehicle {
 
     /// g'(eta): restoring forces and moments.
     pub fn restoring(&self, eta: &Vector5) -> Vector5 {
-        let p = &self.params;
         let (s, c) = eta[3].sin_cos();
+        self.restoring_pitch(s, c)
+    }
+
+    /// g'(eta) from the shared sin/cos of the attitude.
+    pub fn restoring_at(&self, att: &Attitude) -> Vector5 {
+        self.restoring_pitch(att.sth, att.cth)
+    }
+
+    /// g' from s = sin(theta), c = cos(theta).
+    fn restoring_pitch(&self, s: f64, c: f64) -> Vector5 {
+        let p = &self.params;
         let w_minus_b = p.weight - p.buoyancy;
         Vector5::new(
             w_minus_b * s,
@@ -181,7 +191,16 @@ impl Vehicle {
     /// nu_dot = M'^-1 (tau_total - C'(nu) nu - D'(nu) nu - g'(eta)),
     /// where `tau_total` is the control plus every external force.
     pub fn nu_dot(&self, eta: &Vector5, nu: &Vector5, tau_total: &Vector5) -> Vector5 {
-        let rhs = tau_total - self.coriolis(nu) - self.damping(nu) - self.restoring(eta);
+        self.nu_dot_with(&self.restoring(eta), nu, tau_total)
+    }
+
+    /// [`Vehicle::nu_dot`] with the attitude's sin/cos already evaluated.
+    pub fn nu_dot_at(&self, att: &Attitude, nu: &Vector5, tau_total: &Vector5) -> Vector5 {
+        self.nu_dot_with(&self.restoring_at(att), nu, tau_total)
+    }
+
+    fn nu_dot_with(&self, restoring: &Vector5, nu: &Vector5, tau_total: &Vector5) -> Vector5 {
+        let rhs = tau_total - self.coriolis(nu) - self.damping(nu) - restoring;
         rhs.component_div(&self.m_diag)
     }
 
@@ -193,17 +212,23 @@ impl Vehicle {
     /// The earth-frame form of eq. 9: eta_ddot = F + G (tau + tau'_d) with
     /// G = J M'^-1 and F = J M'^-1 (-C' nu - D' nu - g') + J_dot nu (MODEL-NOTES 4).
     pub fn earth_frame(&self, eta: &Vector5, nu: &Vector5) -> Result<EarthFrame, ModelError> {
-        let j = j_matrix(eta)?;
-        let eta_dot = j * nu;
-        let j_dot = j_dot(eta, &eta_dot)?;
-        let body = -(self.coriolis(nu) + self.damping(nu) + self.restoring(eta));
-        let f = j * body.component_div(&self.m_diag) + j_dot * nu;
-        let mut g = j;
+        let att = Attitude::new(eta)?;
+        let f = self.earth_frame_f(&att, nu)?;
+        let mut g = att.j();
         for (mut col, m) in g.column_iter_mut().zip(self.m_diag.iter()) {
             col /= *m;
         }
-        check_finite(&f, "F(eta, nu)")?;
         Ok(EarthFrame { f, g })
+    }
+
+    /// F of eq. 9 alone (what the control law of eq. 17 needs), from the shared attitude.
+    pub fn earth_frame_f(&self, att: &Attitude, nu: &Vector5) -> Result<Vector5, ModelError> {
+        let j = att.j();
+        let eta_dot = j * nu;
+        let body = -(self.coriolis(nu) + self.damping(nu) + self.restoring_at(att));
+        let f = j * body.component_div(&self.m_diag) + att.j_dot(&eta_dot) * nu;
+        check_finite(&f, "F(eta, nu)")?;
+        Ok(f)
     }
 }
 
@@ -225,60 +250,103 @@ fn check_pitch(theta: f64) -> Result<(f64, f64), ModelError> {
     Ok((s, c))
 }
 
-/// J(eta) = blkdiag(R(theta, psi), diag(1, 1/cos(theta))) of eq. 1 (phi = 0).
+/// The pitch check of [`Attitude::new`] (same errors) without keeping sin/cos: for
+/// |theta| < 1.5, cos(theta) > 0.07 so theta is inside the domain and no `sin_cos` is needed.
+pub fn check_attitude(eta: &Vector5) -> Result<(), ModelError> {
+    if eta[3].abs() < 1.5 {
+        return Ok(());
+    }
+    check_pitch(eta[3]).map(|_| ())
+}
+
+/// sin and cos of pitch and yaw, evaluated once and shared by every attitude-dependent term
+/// of one evaluation: J, J^-1 and J_dot (eq. 1) and g' (eq. 2). Construction is the pitch
+/// check: |theta| >= pi/2, cos(theta) < [`COS_THETA_MIN`] or a non-finite theta is an error.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Attitude {
+    /// sin(theta), cos(theta).
+    pub sth: f64,
+    pub cth: f64,
+    /// sin(psi), cos(psi).
+    pub sps: f64,
+    pub cps: f64,
+}
+
+impl Attitude {
+    /// From eta = [x, y, z, theta, psi].
+    pub fn new(eta: &Vector5) -> Result<Self, ModelError> {
+        let (sth, cth) = check_pitch(eta[3])?;
+        let (sps, cps) = eta[4].sin_cos();
+        Ok(Attitude { sth, cth, sps, cps })
+    }
+
+    /// J(eta) = blkdiag(R(theta, psi), diag(1, 1/cos(theta))) of eq. 1 (phi = 0).
+    pub fn j(&self) -> Matrix5 {
+        let Attitude { sth, cth, sps, cps } = *self;
+        #[rustfmt::skip]
+        let j = Matrix5::new(
+            cps * cth, -sps, cps * sth, 0.0, 0.0,
+            sps * cth,  cps, sps * sth, 0.0, 0.0,
+            -sth,       0.0, cth,       0.0, 0.0,
+            0.0,        0.0, 0.0,       1.0, 0.0,
+            0.0,        0.0, 0.0,       0.0, 1.0 / cth,
+        );
+        j
+    }
+
+    /// J^-1(eta) = blkdiag(R^T, diag(1, cos(theta))).
+    pub fn j_inverse(&self) -> Matrix5 {
+        let Attitude { sth, cth, sps, cps } = *self;
+        #[rustfmt::skip]
+        let j_inv = Matrix5::new(
+            cps * cth, sps * cth, -sth, 0.0, 0.0,
+            -sps,      cps,       0.0,  0.0, 0.0,
+            cps * sth, sps * sth, cth,  0.0, 0.0,
+            0.0,       0.0,       0.0,  1.0, 0.0,
+            0.0,       0.0,       0.0,  0.0, cth,
+        );
+        j_inv
+    }
+
+    /// J_dot = dJ/dtheta theta_dot + dJ/dpsi psi_dot (MODEL-NOTES 2), from eta_dot.
+    pub fn j_dot(&self, eta_dot: &Vector5) -> Matrix5 {
+        let Attitude { sth, cth, sps, cps } = *self;
+        let (th_dot, ps_dot) = (eta_dot[3], eta_dot[4]);
+        // dR/dtheta * th_dot + dR/dpsi * ps_dot, element by element.
+        let r00 = -cps * sth * th_dot - sps * cth * ps_dot;
+        let r01 = -cps * ps_dot;
+        let r02 = cps * cth * th_dot - sps * sth * ps_dot;
+        let r10 = -sps * sth * th_dot + cps * cth * ps_dot;
+        let r11 = -sps * ps_dot;
+        let r12 = sps * cth * th_dot + cps * sth * ps_dot;
+        let r20 = -cth * th_dot;
+        let r22 = -sth * th_dot;
+        let t44 = sth / (cth * cth) * th_dot;
+        #[rustfmt::skip]
+        let jd = Matrix5::new(
+            r00, r01, r02, 0.0, 0.0,
+            r10, r11, r12, 0.0, 0.0,
+            r20, 0.0, r22, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, t44,
+        );
+        jd
+    }
+}
+
+/// J(eta) of eq. 1: [`Attitude::j`] of `Attitude::new(eta)`.
 pub fn j_matrix(eta: &Vector5) -> Result<Matrix5, ModelError> {
-    let (sth, cth) = check_pitch(eta[3])?;
-    let (sps, cps) = eta[4].sin_cos();
-    #[rustfmt::skip]
-    let j = Matrix5::new(
-        cps * cth, -sps, cps * sth, 0.0, 0.0,
-        sps * cth,  cps, sps * sth, 0.0, 0.0,
-        -sth,       0.0, cth,       0.0, 0.0,
-        0.0,        0.0, 0.0,       1.0, 0.0,
-        0.0,        0.0, 0.0,       0.0, 1.0 / cth,
-    );
-    Ok(j)
+    Ok(Attitude::new(eta)?.j())
 }
 
-/// J^-1(eta) = blkdiag(R^T, diag(1, cos(theta))).
+/// J^-1(eta): [`Attitude::j_inverse`].
 pub fn j_inverse(eta: &Vector5) -> Result<Matrix5, ModelError> {
-    let (sth, cth) = check_pitch(eta[3])?;
-    let (sps, cps) = eta[4].sin_cos();
-    #[rustfmt::skip]
-    let j_inv = Matrix5::new(
-        cps * cth, sps * cth, -sth, 0.0, 0.0,
-        -sps,      cps,       0.0,  0.0, 0.0,
-        cps * sth, sps * sth, cth,  0.0, 0.0,
-        0.0,       0.0,       0.0,  1.0, 0.0,
-        0.0,       0.0,       0.0,  0.0, cth,
-    );
-    Ok(j_inv)
+    Ok(Attitude::new(eta)?.j_inverse())
 }
 
-/// J_dot = dJ/dtheta theta_dot + dJ/dpsi psi_dot (MODEL-NOTES 2), from eta and eta_dot.
+/// J_dot from eta and eta_dot: [`Attitude::j_dot`].
 pub fn j_dot(eta: &Vector5, eta_dot: &Vector5) -> Result<Matrix5, ModelError> {
-    let (sth, cth) = check_pitch(eta[3])?;
-    let (sps, cps) = eta[4].sin_cos();
-    let (th_dot, ps_dot) = (eta_dot[3], eta_dot[4]);
-    // dR/dtheta * th_dot + dR/dpsi * ps_dot, element by element.
-    let r00 = -cps * sth * th_dot - sps * cth * ps_dot;
-    let r01 = -cps * ps_dot;
-    let r02 = cps * cth * th_dot - sps * sth * ps_dot;
-    let r10 = -sps * sth * th_dot + cps * cth * ps_dot;
-    let r11 = -sps * ps_dot;
-    let r12 = sps * cth * th_dot + cps * sth * ps_dot;
-    let r20 = -cth * th_dot;
-    let r22 = -sth * th_dot;
-    let t44 = sth / (cth * cth) * th_dot;
-    #[rustfmt::skip]
-    let jd = Matrix5::new(
-        r00, r01, r02, 0.0, 0.0,
-        r10, r11, r12, 0.0, 0.0,
-        r20, 0.0, r22, 0.0, 0.0,
-        0.0, 0.0, 0.0, 0.0, 0.0,
-        0.0, 0.0, 0.0, 0.0, t44,
-    );
-    Ok(jd)
+    Ok(Attitude::new(eta)?.j_dot(eta_dot))
 }
 
 #[cfg(test)]

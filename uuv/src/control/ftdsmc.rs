@@ -8,7 +8,7 @@ use super::{ControlOutput, Measurement, saturate};
 use crate::Vector5;
 use crate::error::{ModelError, check_finite};
 use crate::scenario::ReferenceSample;
-use crate::vehicle::{Vehicle, VehicleParams, j_inverse};
+use crate::vehicle::{Attitude, Vehicle, VehicleParams, check_attitude};
 
 /// Where rho2 = e2_dot (eq. 15) comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -85,16 +85,18 @@ pub struct FtdsmcState {
     pub levant: LevantState,
 }
 
-/// Every signal of the law at one sample.
+/// The signals of eqs. 10-16 at one sample: everything but tau (eq. 17), which only the
+/// output needs ([`Ftdsmc::advance`] uses these alone).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Signals {
     sigma: Vector5,
     e1: Vector5,
     e2: Vector5,
+    /// eps / varsigma = (sigma_b - sigma) / varsigma (eq. 12).
+    eps_over_varsigma: Vector5,
     rho1: Vector5,
     rho2: Vector5,
     s: Vector5,
-    tau: Vector5,
 }
 
 impl Ftdsmc {
@@ -153,12 +155,14 @@ impl Ftdsmc {
         FtdsmcState::default()
     }
 
+    /// Eqs. 10-16. Rejects a pitch at the singularity (the same error as J(eta)).
     fn signals(
         &self,
         st: &FtdsmcState,
         meas: &Measurement,
         reference: &ReferenceSample,
     ) -> Result<Signals, ModelError> {
+        check_attitude(&meas.eta)?;
         let g = &self.gains;
         // Eq. 10-11: tracking error and virtual control law.
         let e1 = meas.eta - reference.eta_d;
@@ -182,25 +186,34 @@ impl Ftdsmc {
         };
         // Eq. 16.
         let s = g.lambda.component_mul(&rho1) + rho2 + g.gamma.component_mul(&st.integral);
-        // Eq. 17: tau_c = G^-1 (-F - eps / varsigma + tau_s), G^-1 = M' J^-1, with the
-        // nominal vehicle and nu = J^-1 eta_dot.
-        let j_inv = j_inverse(&meas.eta)?;
-        let nu = j_inv * meas.eta_dot;
-        let ef = self.nominal.earth_frame(&meas.eta, &nu)?;
-        let accel = -ef.f - eps_over_varsigma + st.tau_s;
-        let tau = (j_inv * accel).component_mul(self.nominal.m_diag());
-        let tau = saturate(&tau, &self.saturation);
-        check_finite(&tau, "tau")?;
-        check_finite(&s, "s")?;
         Ok(Signals {
             sigma,
             e1,
             e2,
+            eps_over_varsigma,
             rho1,
             rho2,
             s,
-            tau,
         })
+    }
+
+    /// Eq. 17: tau_c = G^-1 (-F - eps / varsigma + tau_s), G^-1 = M' J^-1, with the
+    /// nominal vehicle and nu = J^-1 eta_dot; sin/cos of the attitude evaluated once.
+    fn tau(
+        &self,
+        st: &FtdsmcState,
+        meas: &Measurement,
+        sig: &Signals,
+    ) -> Result<Vector5, ModelError> {
+        let att = Attitude::new(&meas.eta)?;
+        let j_inv = att.j_inverse();
+        let nu = j_inv * meas.eta_dot;
+        let f = self.nominal.earth_frame_f(&att, &nu)?;
+        let accel = -f - sig.eps_over_varsigma + st.tau_s;
+        let tau = (j_inv * accel).component_mul(self.nominal.m_diag());
+        let tau = saturate(&tau, &self.saturation);
+        check_finite(&tau, "tau")?;
+        Ok(tau)
     }
 
     /// tau, e, s, eta_d at a sample.
@@ -211,8 +224,10 @@ impl Ftdsmc {
         reference: &ReferenceSample,
     ) -> Result<ControlOutput, ModelError> {
         let sig = self.signals(st, meas, reference)?;
+        let tau = self.tau(st, meas, &sig)?;
+        check_finite(&sig.s, "s")?;
         Ok(ControlOutput {
-            tau: sig.tau,
+            tau,
             e: sig.e1,
             s: sig.s,
             eta_d: reference.eta_d,
@@ -229,7 +244,10 @@ impl Ftdsmc {
         h: f64,
     ) -> Result<(), ModelError> {
         let g = &self.gains;
+        // The state update needs the surface signals only, not tau (eq. 17): that is the
+        // output's, which reports a non-finite F or tau.
         let sig = self.signals(st, meas, reference)?;
+        check_finite(&sig.s, "s")?;
         let mut next = *st;
         if !next.started {
             next.started = true;
