@@ -1489,3 +1489,107 @@ mod xml {
         pub dependencies_kind: Option<String>,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::instance::MachineState;
+
+    /// The fast-path table accepts exactly what the descriptive checks of `fmi2SetReal`
+    /// accept: finite, inside `[min, max]`, `> 0` for `positive()`, settable causality.
+    #[test]
+    fn real_check_table_matches_the_descriptive_checks() {
+        let md = ModelDescription::builder("t", "t")
+            .real(RealVar::input("u", 0, "u").start(0.0))
+            .real(RealVar::output("y", 1, "y"))
+            .real(RealVar::parameter("p", 2, "p").start(1.0).positive())
+            .real(
+                RealVar::parameter("q", 3, "q")
+                    .start(0.5)
+                    .min(-1.0)
+                    .max(2.0),
+            )
+            .real(
+                RealVar::parameter("r", 4, "r")
+                    .start(3.0)
+                    .min(2.0)
+                    .positive(),
+            )
+            .real(
+                RealVar::parameter("s", 5, "s")
+                    .start(1.0)
+                    .min(-1.0)
+                    .positive(),
+            )
+            .real(RealVar::constant("g", 6, "g").start(9.8))
+            .real(RealVar::output("z", 7, "z"))
+            .integer(IntegerVar::parameter("n", 0, "n").start(1).min(1).max(3))
+            .integer(IntegerVar::input("m", 1, "m").start(0))
+            .boolean(BooleanVar::parameter("b", 0, "b").start(true))
+            .build();
+        let xs = [
+            0.0,
+            -0.0,
+            f64::from_bits(1),
+            1e-300,
+            0.5,
+            1.0,
+            2.0,
+            2.5,
+            -1.0,
+            -1.5,
+            f64::MAX,
+            -f64::MAX,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        let states = [
+            MachineState::Instantiated,
+            MachineState::InitializationMode,
+            MachineState::StepComplete,
+        ];
+        for v in md
+            .variables()
+            .iter()
+            .filter(|v| v.var_type() == VarType::Real)
+        {
+            let Kind::Real {
+                min, max, positive, ..
+            } = &v.kind
+            else {
+                unreachable!()
+            };
+            let c = md.checks().real[v.vr as usize];
+            for s in states {
+                let settable = match v.causality {
+                    Causality::Output | Causality::Constant => false,
+                    Causality::Parameter => s != MachineState::StepComplete,
+                    Causality::Input => true,
+                };
+                for x in xs {
+                    let ok = settable
+                        && x.is_finite()
+                        && !min.is_some_and(|m| x < m)
+                        && !max.is_some_and(|m| x > m)
+                        && !(*positive && x <= 0.0);
+                    let fast = c.settable & s.bit() != 0 && x >= c.lo && x <= c.hi;
+                    assert_eq!(fast, ok, "{} = {x:?} in {s:?}", v.name);
+                }
+            }
+        }
+        assert_eq!(md.checks().real_output_runs, vec![(1, 2), (7, 8)]);
+        assert_eq!(
+            md.checks().is_output[0],
+            [false, true, false, false, false, false, false, true]
+        );
+        let n = md.checks().integer[0];
+        assert_eq!((n.lo, n.hi), (1, 3));
+        let m = md.checks().integer[1];
+        assert_eq!((m.lo, m.hi), (i32::MIN, i32::MAX));
+        assert_eq!(
+            md.checks().boolean[0],
+            MachineState::Instantiated.bit() | MachineState::InitializationMode.bit()
+        );
+    }
+}

@@ -243,6 +243,26 @@ pub(crate) struct Instance<M: Fmi2Model> {
     string_out: Vec<CString>,
 }
 
+/// Whether every `reals[a..b]` of `runs` is finite: `x * 0.0` is 0 for finite `x` and NaN
+/// for NaN/+-inf, and NaN survives any sum, so four independent sums (SIMD-friendly, no
+/// branch per value) decide it.
+fn all_finite(reals: &[f64], runs: &[(usize, usize)]) -> bool {
+    let mut acc = [0.0f64; 4];
+    for &(a, b) in runs {
+        let run = &reals[a..b];
+        let mut chunks = run.chunks_exact(4);
+        for c in &mut chunks {
+            for k in 0..4 {
+                acc[k] += c[k] * 0.0;
+            }
+        }
+        for (k, x) in chunks.remainder().iter().enumerate() {
+            acc[k] += x * 0.0;
+        }
+    }
+    (acc[0] + acc[1] + acc[2] + acc[3]) == 0.0
+}
+
 fn within(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * b.abs().max(1.0)
 }
@@ -419,14 +439,7 @@ impl<M: Fmi2Model> Instance<M> {
         // reduction); only a failure looks for the first offending output in vr order.
         let desc = M::description();
         let reals = &self.d.values.reals;
-        let all_finite = desc
-            .checks()
-            .real_output_runs
-            .iter()
-            .fold(true, |ok, &(a, b)| {
-                reals[a..b].iter().fold(ok, |ok, x| ok & x.is_finite())
-            });
-        if !all_finite {
+        if !all_finite(reals, &desc.checks().real_output_runs) {
             for &vr in desc.real_outputs() {
                 let x = reals[vr as usize];
                 if !x.is_finite() {
@@ -989,6 +1002,24 @@ mod tests {
                 );
             }
             assert_eq!(allowed::of(name), *mask);
+        }
+    }
+
+    #[test]
+    fn all_finite_detects_every_non_finite_value_in_the_runs() {
+        let runs = [(1, 8), (9, 11)];
+        let base = vec![1.5; 12];
+        assert!(super::all_finite(&base, &runs));
+        for i in 0..12 {
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -f64::NAN] {
+                let mut v = base.clone();
+                v[i] = bad;
+                let in_run = runs.iter().any(|&(a, b)| (a..b).contains(&i));
+                assert_eq!(super::all_finite(&v, &runs), !in_run, "i = {i}, x = {bad}");
+            }
+            let mut v = base.clone();
+            v[i] = f64::MAX;
+            assert!(super::all_finite(&v, &runs));
         }
     }
 
