@@ -239,19 +239,24 @@ pub struct EarthFrame {
     pub g: Matrix5,
 }
 
+/// sin and cos of theta, or the pitch error. For |theta| < 1.5 (cos theta > 0.07) theta is
+/// inside the domain without looking at cos, so the common path is one `sin_cos` that the
+/// compiler can fuse (it cannot when cos feeds the branch and sin is used after it).
 fn check_pitch(theta: f64) -> Result<(f64, f64), ModelError> {
-    if !theta.is_finite() {
-        return Err(ModelError::NonFinite { quantity: "theta" });
+    if !(theta.abs() < 1.5) {
+        if !theta.is_finite() {
+            return Err(ModelError::NonFinite { quantity: "theta" });
+        }
+        let (s, c) = theta.sin_cos();
+        if theta.abs() >= std::f64::consts::FRAC_PI_2 || c < COS_THETA_MIN {
+            return Err(ModelError::PitchSingular { theta });
+        }
+        return Ok((s, c));
     }
-    let (s, c) = theta.sin_cos();
-    if theta.abs() >= std::f64::consts::FRAC_PI_2 || c < COS_THETA_MIN {
-        return Err(ModelError::PitchSingular { theta });
-    }
-    Ok((s, c))
+    Ok(theta.sin_cos())
 }
 
-/// The pitch check of [`Attitude::new`] (same errors) without keeping sin/cos: for
-/// |theta| < 1.5, cos(theta) > 0.07 so theta is inside the domain and no `sin_cos` is needed.
+/// The pitch check of [`Attitude::new`] (same errors) without keeping sin/cos.
 pub fn check_attitude(eta: &Vector5) -> Result<(), ModelError> {
     if eta[3].abs() < 1.5 {
         return Ok(());

@@ -166,7 +166,7 @@ impl Ftdsmc {
         let g = &self.gains;
         // Eq. 10-11: tracking error and virtual control law.
         let e1 = meas.eta - reference.eta_d;
-        let sigma = -g.k1.component_mul(&e1.map(|x| (x / g.mu).tanh())) + reference.eta_d_dot;
+        let sigma = -g.k1.component_mul(&e1.map(|x| tanh(x / g.mu))) + reference.eta_d_dot;
         // Eq. 12: sigma_b(0) = sigma(0).
         let sigma_b = if st.started { st.sigma_b } else { sigma };
         let e2 = meas.eta_dot - sigma_b;
@@ -277,10 +277,41 @@ impl Ftdsmc {
     }
 }
 
+/// tanh(x) as libm's to within an ulp, cheaper for the small arguments the law sees once the
+/// vehicle tracks (|e1 / mu| ~ 1e-3): for |x| < 2^-6 the Taylor series
+/// x - x^3/3 + 2x^5/15 - 17x^7/315 + 62x^9/2835 (next term below 1e-20 |x|); libm otherwise.
+fn tanh(x: f64) -> f64 {
+    if x.abs() < 0.015_625 && x != 0.0 {
+        let x2 = x * x;
+        let tail =
+            x2 * (-1.0 / 3.0 + x2 * (2.0 / 15.0 + x2 * (-17.0 / 315.0 + x2 * (62.0 / 2835.0))));
+        x + x * tail
+    } else {
+        x.tanh()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::scenario::PaperReference;
+
+    #[test]
+    fn tanh_is_libm_tanh_to_an_ulp() {
+        let mut worst = 0.0f64;
+        for k in 0..=200_000 {
+            let x = 0.016 * (k as f64 / 100_000.0 - 1.0) * (1.0 + 1e-9 * (k % 13) as f64);
+            let (fast, libm) = (tanh(x), x.tanh());
+            let ulps = (fast - libm).abs() / (libm.abs() * f64::EPSILON).max(f64::MIN_POSITIVE);
+            worst = worst.max(ulps);
+            assert!(ulps <= 1.0, "tanh({x:e}) = {fast:e}, libm {libm:e}");
+        }
+        for x in [0.0, -0.0, 1e-300, -1e-30, 0.5, -3.0, 30.0, f64::INFINITY] {
+            assert_eq!(tanh(x).to_bits(), x.tanh().to_bits(), "tanh({x:e})");
+        }
+        assert!(tanh(f64::NAN).is_nan());
+        println!("max deviation from libm tanh: {worst} ulp");
+    }
 
     #[test]
     fn first_sample_has_no_filter_error() {
