@@ -243,17 +243,17 @@ pub struct EarthFrame {
 /// inside the domain without looking at cos, so the common path is one `sin_cos` that the
 /// compiler can fuse (it cannot when cos feeds the branch and sin is used after it).
 fn check_pitch(theta: f64) -> Result<(f64, f64), ModelError> {
-    if !(theta.abs() < 1.5) {
-        if !theta.is_finite() {
-            return Err(ModelError::NonFinite { quantity: "theta" });
-        }
-        let (s, c) = theta.sin_cos();
-        if theta.abs() >= std::f64::consts::FRAC_PI_2 || c < COS_THETA_MIN {
-            return Err(ModelError::PitchSingular { theta });
-        }
-        return Ok((s, c));
+    if theta.abs() < 1.5 {
+        return Ok(theta.sin_cos());
     }
-    Ok(theta.sin_cos())
+    if !theta.is_finite() {
+        return Err(ModelError::NonFinite { quantity: "theta" });
+    }
+    let (s, c) = theta.sin_cos();
+    if theta.abs() >= std::f64::consts::FRAC_PI_2 || c < COS_THETA_MIN {
+        return Err(ModelError::PitchSingular { theta });
+    }
+    Ok((s, c))
 }
 
 /// The pitch check of [`Attitude::new`] (same errors) without keeping sin/cos.
