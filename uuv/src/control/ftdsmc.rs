@@ -248,31 +248,36 @@ impl Ftdsmc {
         // output's, which reports a non-finite F or tau.
         let sig = self.signals(st, meas, reference)?;
         check_finite(&sig.s, "s")?;
-        let mut next = *st;
-        if !next.started {
-            next.started = true;
-            next.sigma_b = sig.sigma;
-            next.levant = self.differentiator.start(&sig.e2);
-        }
+        // Eq. 12: sigma_b(0) = sigma(0); the differentiator starts on e2(0).
+        let (sigma_b, mut levant) = if st.started {
+            (st.sigma_b, st.levant)
+        } else {
+            (sig.sigma, self.differentiator.start(&sig.e2))
+        };
         let surface = g.lambda.component_mul(&sig.rho1) + sig.rho2;
         // Eq. 18.
         let tau_s_dot = -g.lambda.component_mul(&sig.rho2)
             - g.k2.component_mul(&sig.s.map(sgn))
             - g.gamma.component_mul(&surface)
             - g.ks.component_mul(&sig.s);
-        next.tau_s += tau_s_dot * h;
-        next.integral += surface * h;
+        let tau_s = st.tau_s + tau_s_dot * h;
+        let integral = st.integral + surface * h;
         // Eq. 12 over the step with sigma held: exact exponential decay towards sigma.
-        next.sigma_b = sig.sigma + (next.sigma_b - sig.sigma) * (-h / g.varsigma).exp();
-        next.e2_prev = sig.e2;
-        next.h_prev = h;
+        let sigma_b = sig.sigma + (sigma_b - sig.sigma) * (-h / g.varsigma).exp();
         if self.rho2_source == Rho2Source::Differentiator {
-            self.differentiator.advance(&mut next.levant, &sig.e2, h);
+            self.differentiator.advance(&mut levant, &sig.e2, h);
         }
-        check_finite(&next.tau_s, "tau_s")?;
-        check_finite(&next.sigma_b, "sigma_b")?;
-        check_finite(&next.levant.z1, "differentiator")?;
-        *st = next;
+        check_finite(&tau_s, "tau_s")?;
+        check_finite(&sigma_b, "sigma_b")?;
+        check_finite(&levant.z1, "differentiator")?;
+        // Only now, with every check passed, the state changes (field by field, no copy).
+        st.started = true;
+        st.sigma_b = sigma_b;
+        st.tau_s = tau_s;
+        st.integral = integral;
+        st.e2_prev = sig.e2;
+        st.h_prev = h;
+        st.levant = levant;
         Ok(())
     }
 }
