@@ -288,6 +288,10 @@ impl UuvController {
 impl Fmi2Model for UuvController {
     type State = ControllerFmuState;
 
+    /// `Controller::advance` checks everything before it writes the state (the FTDSMC
+    /// commits field by field after the checks; PD has no state).
+    const STEP_LEAVES_STATE_ON_ERROR: bool = true;
+
     fn description() -> &'static ModelDescription {
         &DESCRIPTION
     }

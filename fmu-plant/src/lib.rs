@@ -160,6 +160,9 @@ impl UuvPlant {
 impl Fmi2Model for UuvPlant {
     type State = PlantFmuState;
 
+    /// `Plant::step` integrates into a local copy and writes the state only on success.
+    const STEP_LEAVES_STATE_ON_ERROR: bool = true;
+
     fn description() -> &'static ModelDescription {
         &DESCRIPTION
     }
