@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="uuv_plant" guid="{ecb844f8-9c07-5729-a170-9c6a6df62d42}" description="5-DOF unmanned underwater vehicle (eqs. 1-2 of the FTDSMC paper; BlueROV2 Heavy defaults) under the paper's ocean disturbance, integrated with classical RK4" author="uuv-fmu" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="uuv_plant" guid="{83718979-f68c-5948-be98-40b4fe8fe6b6}" description="5-DOF unmanned underwater vehicle (eqs. 1-2 of the FTDSMC paper; BlueROV2 Heavy defaults) under the paper's ocean disturbance, integrated with classical RK4" author="uuv-fmu" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="uuv_plant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -262,8 +262,8 @@
     <ScalarVariable name="disturbance_scale" valueReference="67" description="Scale factor of the ocean disturbance of eq. 29" causality="parameter" variability="fixed" initial="exact">
       <Real start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="max_step" valueReference="68" description="Largest internal RK4 step; a communication step uses ceil(h / max_step) equal sub-steps" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.001" min="0.0"/>
+    <ScalarVariable name="max_step" valueReference="68" description="Largest internal RK4 step; a communication step uses ceil(h / max_step) equal sub-steps (at most 1e6 per step)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0.001" min="1e-6"/>
     </ScalarVariable>
     <ScalarVariable name="disturbance_enabled" valueReference="0" description="Apply the ocean disturbance of eq. 29" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>

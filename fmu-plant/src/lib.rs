@@ -104,7 +104,7 @@ static DESCRIPTION: LazyLock<ModelDescription> = LazyLock::new(|| {
     .real_vector::<5>("eta_0", vr::ETA_0, param("Initial position and attitude (|theta| < pi/2)", |i| axis_unit(i, "m", "rad"), [0.0; 5]))
     .real_vector::<5>("nu_0", vr::NU_0, param("Initial body-frame velocity", |i| axis_unit(i, "m/s", "rad/s"), [0.0; 5]))
     .real(RealVar::parameter("disturbance_scale", vr::DISTURBANCE_SCALE, "Scale factor of the ocean disturbance of eq. 29").start(1.0))
-    .real(RealVar::parameter("max_step", vr::MAX_STEP, "Largest internal RK4 step; a communication step uses ceil(h / max_step) equal sub-steps").unit("s").start(1e-3).positive())
+    .real(RealVar::parameter("max_step", vr::MAX_STEP, "Largest internal RK4 step; a communication step uses ceil(h / max_step) equal sub-steps (at most 1e6 per step)").unit("s").start(1e-3).min(1e-6))
     .boolean(BooleanVar::parameter("disturbance_enabled", vr::DISTURBANCE_ENABLED, "Apply the ocean disturbance of eq. 29").start(true))
     .build()
 });

@@ -13,8 +13,6 @@
 //!
 //! * `UUV_FUZZ_CALLS` (default 500000, about 1 s): calls to make in total (split over the FMUs).
 //! * `UUV_FUZZ_SEED` (default fixed): the base seed; case `k` uses `mix(seed, k)`.
-//! * `UUV_FUZZ_ALLOW_KNOWN_HANG=1`: also set the plant's `max_step` below 1e-5 (see the
-//!   KNOWN BUG note in `one_call`: fmi2DoStep then never returns).
 //! * `UUV_FUZZ_CASE=k`: replay only case `k` (with `UUV_FUZZ_TRACE=1`: print every call).
 //!
 //! A failure message names the seed, the case and the call index, and the replay command.
@@ -146,7 +144,6 @@ struct Case<'a> {
     states: Vec<Held>,
     blobs: Vec<(Vec<u8>, f64)>,
     calls: u64,
-    allow_known_hang: bool,
     /// Calls that returned fmi2OK, and fmi2DoStep calls that did.
     ok: u64,
     ok_steps: u64,
@@ -537,18 +534,6 @@ impl Case<'_> {
                         }
                     })
                     .collect();
-                let mut vals = vals;
-                if self.fmu.id() == plant::ID && !self.allow_known_hang {
-                    // KNOWN BUG (reported): a tiny positive plant max_step (e.g. 1e-300) is
-                    // accepted, and the next fmi2DoStep runs ceil(h / max_step) = u64::MAX RK4
-                    // sub-steps: a hang. Kept out of the default run until the plant bounds
-                    // its sub-steps; UUV_FUZZ_ALLOW_KNOWN_HANG=1 brings it back.
-                    for (v, x) in vrs.iter().zip(vals.iter_mut()) {
-                        if *v == plant::vr::MAX_STEP && *x > 0.0 && *x < 1e-5 {
-                            *x = 1e-5;
-                        }
-                    }
-                }
                 let (pv, px) = (self.ptr(&vrs), self.ptr(&vals));
                 if self.trace {
                     eprintln!("  fmi2SetReal({vrs:?}, {vals:?}) ...");
@@ -893,8 +878,6 @@ fn fuzz_fmu(
                 states: Vec::new(),
                 blobs: Vec::new(),
                 calls: 0,
-                allow_known_hang: std::env::var_os("UUV_FUZZ_ALLOW_KNOWN_HANG")
-                    .is_some_and(|v| v != "0"),
                 ok: 0,
                 ok_steps: 0,
                 progress: progress.clone(),

@@ -11,6 +11,8 @@ pub enum ModelError {
     NonFinite { quantity: &'static str },
     /// A parameter outside its physical range.
     InvalidParameter { name: &'static str, value: f64 },
+    /// A communication step that would need more RK4 sub-steps than [`crate::plant::MAX_SUBSTEPS`].
+    TooManySubsteps { h: f64, max_step: f64 },
 }
 
 impl fmt::Display for ModelError {
@@ -18,7 +20,13 @@ impl fmt::Display for ModelError {
         match self {
             ModelError::PitchSingular { theta } => write!(
                 f,
-                "pitch theta = {theta} rad is at the +-pi/2 singularity of J(eta) (eq. 1)"
+                "pitch theta = {theta} rad is outside |theta| < pi/2 (the +-pi/2 singularity of J(eta), eq. 1)"
+            ),
+            ModelError::TooManySubsteps { h, max_step } => write!(
+                f,
+                "a communication step of {h} s needs more than {} RK4 sub-steps of max_step = \
+                 {max_step} s: take shorter steps or a larger max_step",
+                crate::plant::MAX_SUBSTEPS
             ),
             ModelError::NonFinite { quantity } => {
                 write!(f, "a non-finite value appeared in {quantity}")

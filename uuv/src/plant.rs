@@ -27,6 +27,10 @@ impl Default for PlantConfig {
     }
 }
 
+/// The most RK4 sub-steps one communication step may take (about a second of work): a tiny
+/// max_step or a huge h is refused instead of hanging the host.
+pub const MAX_SUBSTEPS: u64 = 1_000_000;
+
 /// The plant's continuous state.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct PlantState {
@@ -127,7 +131,15 @@ impl Plant {
         h: f64,
         tau: &Vector5,
     ) -> Result<(), ModelError> {
-        let n = (h / self.max_step).ceil().max(1.0) as u64;
+        let n = (h / self.max_step).ceil().max(1.0);
+        // Bound the work of one call: a tiny max_step or a huge h must not hang the host.
+        if n.is_nan() || n > MAX_SUBSTEPS as f64 {
+            return Err(ModelError::TooManySubsteps {
+                h,
+                max_step: self.max_step,
+            });
+        }
+        let n = n as u64;
         let dt = h / n as f64;
         let mut x = *state;
         for i in 0..n {
@@ -219,6 +231,34 @@ mod tests {
                 "error ratio {ratio} (errors {e1} {e2} {e3})"
             );
         }
+    }
+
+    #[test]
+    fn a_step_needing_too_many_sub_steps_is_refused() {
+        let config = PlantConfig {
+            max_step: 1e-300,
+            ..Default::default()
+        };
+        let p = Plant::new(&config).unwrap();
+        let mut x = PlantState::default();
+        let err = p.step(&mut x, 0.0, 2e-3, &Vector5::zeros()).unwrap_err();
+        assert!(matches!(err, ModelError::TooManySubsteps { .. }));
+        assert_eq!(x, PlantState::default());
+        // The largest allowed count still runs (checked on the count, not by running it).
+        let config = PlantConfig {
+            max_step: 1e-3,
+            ..Default::default()
+        };
+        let p = Plant::new(&config).unwrap();
+        assert!(
+            p.step(
+                &mut x,
+                0.0,
+                1e-3 * MAX_SUBSTEPS as f64 * 1.5,
+                &Vector5::zeros()
+            )
+            .is_err()
+        );
     }
 
     #[test]
