@@ -898,7 +898,7 @@ fn cases() -> Vec<Case> {
             Init,
             |_, i| i.set_real(&[plant::vr::MAX_STEP], &[0.0]),
             ERROR,
-            "fmi2SetReal: `max_step` (vr 68): value 0 must be > 0",
+            "fmi2SetReal: `max_step` (vr 68): value 0 outside [0.000001, inf]",
             Unchanged,
         ),
         case(
