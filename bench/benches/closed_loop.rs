@@ -6,8 +6,9 @@
 //! Each iteration is a whole run: instantiate, initialize, N steps, the sample at t_N, free.
 //! Real-time factor = simulated seconds / wall seconds.
 
+mod common;
+
 use std::hint::black_box;
-use std::time::Duration;
 
 use criterion::{
     BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group, criterion_main,
@@ -79,16 +80,9 @@ fn parallel(c: &mut Criterion) {
     g.finish();
 }
 
-fn config() -> Criterion {
-    Criterion::default()
-        .warm_up_time(Duration::from_secs(1))
-        .measurement_time(Duration::from_secs(3))
-        .noise_threshold(0.03)
-}
-
 criterion_group! {
     name = benches;
-    config = config();
+    config = common::config();
     targets = closed_loop_100s, horizon, parallel
 }
 criterion_main!(benches);

@@ -6,8 +6,9 @@
 //! sides; every 100,000 steps the instance (or the library state) starts over from t = 0, so
 //! the state follows the paper's trajectory (the re-instantiation costs ~0.1 ns per step).
 
+mod common;
+
 use std::hint::black_box;
-use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use uuv::plant::PlantConfig;
@@ -127,16 +128,9 @@ fn plant_substeps(c: &mut Criterion) {
     g.finish();
 }
 
-fn config() -> Criterion {
-    Criterion::default()
-        .warm_up_time(Duration::from_secs(1))
-        .measurement_time(Duration::from_secs(3))
-        .noise_threshold(0.03)
-}
-
 criterion_group! {
     name = benches;
-    config = config();
+    config = common::config();
     targets = plant_step, controller_step, plant_substeps
 }
 criterion_main!(benches);
