@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="uuv_plant" guid="{83718979-f68c-5948-be98-40b4fe8fe6b6}" description="5-DOF unmanned underwater vehicle (eqs. 1-2 of the FTDSMC paper; BlueROV2 Heavy defaults) under the paper's ocean disturbance, integrated with classical RK4" author="uuv-fmu" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="uuv_plant" guid="{718718bf-3981-5984-8a43-535fd128ddec}" description="5-DOF unmanned underwater vehicle (eqs. 1-2 of the FTDSMC paper; BlueROV2 Heavy defaults) under the paper's ocean disturbance, integrated with classical RK4" author="uuv-fmu" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="uuv_plant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -103,50 +103,50 @@
     <ScalarVariable name="eta[5]" valueReference="14" description="Earth-frame (NED) position and attitude, yaw/psi" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="nu[1]" valueReference="15" description="Body-frame velocity, surge/x" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="eta_dot[1]" valueReference="15" description="Earth-frame velocity J(eta) nu, surge/x" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="nu[2]" valueReference="16" description="Body-frame velocity, sway/y" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="eta_dot[2]" valueReference="16" description="Earth-frame velocity J(eta) nu, sway/y" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="nu[3]" valueReference="17" description="Body-frame velocity, heave/z" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="eta_dot[3]" valueReference="17" description="Earth-frame velocity J(eta) nu, heave/z" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="nu[4]" valueReference="18" description="Body-frame velocity, pitch/theta" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="eta_dot[4]" valueReference="18" description="Earth-frame velocity J(eta) nu, pitch/theta" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="nu[5]" valueReference="19" description="Body-frame velocity, yaw/psi" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="eta_dot[5]" valueReference="19" description="Earth-frame velocity J(eta) nu, yaw/psi" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="eta_dot[1]" valueReference="20" description="Earth-frame velocity J(eta) nu, surge/x" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
-    </ScalarVariable>
-    <ScalarVariable name="eta_dot[2]" valueReference="21" description="Earth-frame velocity J(eta) nu, sway/y" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
-    </ScalarVariable>
-    <ScalarVariable name="eta_dot[3]" valueReference="22" description="Earth-frame velocity J(eta) nu, heave/z" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
-    </ScalarVariable>
-    <ScalarVariable name="eta_dot[4]" valueReference="23" description="Earth-frame velocity J(eta) nu, pitch/theta" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s"/>
-    </ScalarVariable>
-    <ScalarVariable name="eta_dot[5]" valueReference="24" description="Earth-frame velocity J(eta) nu, yaw/psi" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s"/>
-    </ScalarVariable>
-    <ScalarVariable name="eta_ddot[1]" valueReference="25" description="Earth-frame acceleration with the current tau applied (direct feedthrough), surge/x" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="eta_ddot[1]" valueReference="20" description="Earth-frame acceleration with the current tau applied (direct feedthrough), surge/x" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="eta_ddot[2]" valueReference="26" description="Earth-frame acceleration with the current tau applied (direct feedthrough), sway/y" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="eta_ddot[2]" valueReference="21" description="Earth-frame acceleration with the current tau applied (direct feedthrough), sway/y" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="eta_ddot[3]" valueReference="27" description="Earth-frame acceleration with the current tau applied (direct feedthrough), heave/z" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="eta_ddot[3]" valueReference="22" description="Earth-frame acceleration with the current tau applied (direct feedthrough), heave/z" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="eta_ddot[4]" valueReference="28" description="Earth-frame acceleration with the current tau applied (direct feedthrough), pitch/theta" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="eta_ddot[4]" valueReference="23" description="Earth-frame acceleration with the current tau applied (direct feedthrough), pitch/theta" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="eta_ddot[5]" valueReference="29" description="Earth-frame acceleration with the current tau applied (direct feedthrough), yaw/psi" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="eta_ddot[5]" valueReference="24" description="Earth-frame acceleration with the current tau applied (direct feedthrough), yaw/psi" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="nu[1]" valueReference="25" description="Body-frame velocity, surge/x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="nu[2]" valueReference="26" description="Body-frame velocity, sway/y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="nu[3]" valueReference="27" description="Body-frame velocity, heave/z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="nu[4]" valueReference="28" description="Body-frame velocity, pitch/theta" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="nu[5]" valueReference="29" description="Body-frame velocity, yaw/psi" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
     </ScalarVariable>
     <ScalarVariable name="tau_d[1]" valueReference="30" description="Ocean disturbance being applied (eq. 29, times the scale), surge/x" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
@@ -281,16 +281,16 @@
       <Unknown index="18" dependencies="" dependenciesKind=""/>
       <Unknown index="19" dependencies="" dependenciesKind=""/>
       <Unknown index="20" dependencies="" dependenciesKind=""/>
-      <Unknown index="21" dependencies="" dependenciesKind=""/>
-      <Unknown index="22" dependencies="" dependenciesKind=""/>
-      <Unknown index="23" dependencies="" dependenciesKind=""/>
-      <Unknown index="24" dependencies="" dependenciesKind=""/>
-      <Unknown index="25" dependencies="" dependenciesKind=""/>
-      <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 10" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="27" dependencies="1 2 3 4 5 6 7 8 9 10" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="28" dependencies="1 2 3 4 5 6 7 8 9 10" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="29" dependencies="1 2 3 4 5 6 7 8 9 10" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="30" dependencies="1 2 3 4 5 6 7 8 9 10" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="21" dependencies="1 2 3 4 5 6 7 8 9 10" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="22" dependencies="1 2 3 4 5 6 7 8 9 10" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="23" dependencies="1 2 3 4 5 6 7 8 9 10" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="24" dependencies="1 2 3 4 5 6 7 8 9 10" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9 10" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="26" dependencies="" dependenciesKind=""/>
+      <Unknown index="27" dependencies="" dependenciesKind=""/>
+      <Unknown index="28" dependencies="" dependenciesKind=""/>
+      <Unknown index="29" dependencies="" dependenciesKind=""/>
+      <Unknown index="30" dependencies="" dependenciesKind=""/>
       <Unknown index="31" dependencies="" dependenciesKind=""/>
       <Unknown index="32" dependencies="" dependenciesKind=""/>
       <Unknown index="33" dependencies="" dependenciesKind=""/>

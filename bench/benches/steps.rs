@@ -128,9 +128,88 @@ fn plant_substeps(c: &mut Criterion) {
     g.finish();
 }
 
+/// The plant step taken apart, to say where the layer's time goes: each C-ABI call on its
+/// own next to the library call it wraps (inputs replayed as in `plant_step`).
+fn plant_calls(c: &mut Criterion) {
+    let fmus = fmus();
+    let rec = Recorded::paper(Mode::Ftdsmc, REPLAY);
+    let mut g = c.benchmark_group("plant_calls");
+    let mut direct = DirectPlant::new(&PlantConfig::default(), H);
+    let mut i = 0usize;
+    g.bench_function("direct_step_only", |b| {
+        b.iter(|| {
+            if i == REPLAY {
+                direct = DirectPlant::new(&PlantConfig::default(), H);
+                i = 0;
+            }
+            let t = i as f64 * H;
+            direct
+                .plant
+                .step(&mut direct.x, t, H, black_box(&rec.tau[i]))
+                .expect("plant step");
+            i += 1;
+        })
+    });
+    let mut fmu = FmuPlant::new(&fmus.plant, H, None).unwrap();
+    let mut i = 0usize;
+    g.bench_function("fmu_set_tau_and_do_step", |b| {
+        b.iter(|| {
+            if i == REPLAY {
+                fmu = FmuPlant::new(&fmus.plant, H, None).unwrap();
+                i = 0;
+            }
+            let t = i as f64 * H;
+            fmu.inst
+                .set_real(&uuv_bench::PLANT_TAU, black_box(rec.tau[i].as_slice()))
+                .unwrap();
+            fmu.inst.do_step(t, H).unwrap();
+            i += 1;
+        })
+    });
+    let direct = DirectPlant::new(&PlantConfig::default(), H);
+    let mut i = 0usize;
+    g.bench_function("direct_outputs_only", |b| {
+        b.iter(|| {
+            i = (i + 1) % REPLAY;
+            black_box(direct.plant.outputs(0.0, &direct.x, black_box(&rec.tau[i])))
+        })
+    });
+    let mut fmu = FmuPlant::new(&fmus.plant, H, None).unwrap();
+    let mut i = 0usize;
+    g.bench_function("fmu_set_tau_and_get_outputs", |b| {
+        b.iter(|| {
+            i = (i + 1) % REPLAY;
+            fmu.inst
+                .set_real(&uuv_bench::PLANT_TAU, black_box(rec.tau[i].as_slice()))
+                .unwrap();
+            fmu.inst
+                .get_real(&uuv_bench::PLANT_OUT, &mut fmu.out)
+                .unwrap();
+            black_box(fmu.out[0])
+        })
+    });
+    g.bench_function("fmu_set_tau_only", |b| {
+        b.iter(|| {
+            i = (i + 1) % REPLAY;
+            fmu.inst
+                .set_real(&uuv_bench::PLANT_TAU, black_box(rec.tau[i].as_slice()))
+                .unwrap();
+        })
+    });
+    g.bench_function("fmu_get_outputs_clean", |b| {
+        b.iter(|| {
+            fmu.inst
+                .get_real(&uuv_bench::PLANT_OUT, &mut fmu.out)
+                .unwrap();
+            black_box(fmu.out[0])
+        })
+    });
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     config = common::config();
-    targets = plant_step, controller_step, plant_substeps
+    targets = plant_step, controller_step, plant_substeps, plant_calls
 }
 criterion_main!(benches);

@@ -31,9 +31,9 @@ pub const H: f64 = 1e-3;
 pub mod plant_vr {
     pub const TAU: u32 = 0;
     pub const ETA: u32 = 10;
-    pub const NU: u32 = 15;
-    pub const ETA_DOT: u32 = 20;
-    pub const ETA_DDOT: u32 = 25;
+    pub const ETA_DOT: u32 = 15;
+    pub const ETA_DDOT: u32 = 20;
+    pub const NU: u32 = 25;
     pub const MAX_STEP: u32 = 68;
 }
 

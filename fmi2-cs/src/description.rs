@@ -694,6 +694,41 @@ pub(crate) struct RealCheck {
     pub hi: f64,
 }
 
+/// [`RealCheck`] for every Real vr, stored as three parallel arrays so that the check of a
+/// run of consecutive vrs is a branch-free loop over slices (which LLVM vectorizes).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct RealChecks {
+    pub settable: Vec<u16>,
+    pub lo: Vec<f64>,
+    pub hi: Vec<f64>,
+}
+
+impl RealChecks {
+    /// The check of Real `vr` (`None` for an unknown vr).
+    #[inline]
+    pub fn get(&self, vr: usize) -> Option<RealCheck> {
+        Some(RealCheck {
+            settable: *self.settable.get(vr)?,
+            lo: self.lo[vr],
+            hi: self.hi[vr],
+        })
+    }
+
+    /// Whether every `x[i]` may be set to Real vr `first + i` in the state with bit `bit`.
+    /// The caller guarantees that `first..first + x.len()` are known vrs.
+    #[inline]
+    pub fn accepts_run(&self, first: usize, x: &[f64], bit: u16) -> bool {
+        let r = first..first + x.len();
+        let (settable, lo, hi) = (&self.settable[r.clone()], &self.lo[r.clone()], &self.hi[r]);
+        // No early exit: a failure is rare and re-checked by the slow path anyway.
+        let mut ok = true;
+        for i in 0..x.len() {
+            ok &= (settable[i] & bit != 0) & (x[i] >= lo[i]) & (x[i] <= hi[i]);
+        }
+        ok
+    }
+}
+
 /// The Integer counterpart of [`RealCheck`] (`lo`/`hi` are `i32::MIN`/`i32::MAX` when
 /// absent).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -707,14 +742,16 @@ pub(crate) struct IntegerCheck {
 /// `fmi2Set*` / `fmi2Get*` (a failure re-runs the descriptive checks to build the message).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Checks {
-    pub real: Vec<RealCheck>,
+    pub real: RealChecks,
     pub integer: Vec<IntegerCheck>,
     /// The machine-state mask in which each Boolean may be set.
     pub boolean: Vec<u16>,
     /// Per type (`VarType::index`), per vr: is it an output.
     pub is_output: [Vec<bool>; 4],
-    /// The Real outputs as runs of consecutive value references `start..end`.
-    pub real_output_runs: Vec<(usize, usize)>,
+    /// Per type, `outputs_below[t][vr]` = the number of outputs with a vr below `vr`
+    /// (length count + 1), so whether a run `a..b` of vrs holds an output is one
+    /// subtraction: `outputs_below[t][b] != outputs_below[t][a]`.
+    pub outputs_below: [Vec<u32>; 4],
 }
 
 impl Checks {
@@ -728,15 +765,19 @@ impl Checks {
             }
         };
         let n = |t: VarType| md.by_vr[t.index()].len();
+        let types = [
+            VarType::Real,
+            VarType::Integer,
+            VarType::Boolean,
+            VarType::String,
+        ];
+        let nr = n(VarType::Real);
         let mut c = Checks {
-            real: vec![
-                RealCheck {
-                    settable: 0,
-                    lo: 0.0,
-                    hi: 0.0
-                };
-                n(VarType::Real)
-            ],
+            real: RealChecks {
+                settable: vec![0; nr],
+                lo: vec![0.0; nr],
+                hi: vec![0.0; nr],
+            },
             integer: vec![
                 IntegerCheck {
                     settable: 0,
@@ -746,14 +787,8 @@ impl Checks {
                 n(VarType::Integer)
             ],
             boolean: vec![0; n(VarType::Boolean)],
-            is_output: [
-                VarType::Real,
-                VarType::Integer,
-                VarType::Boolean,
-                VarType::String,
-            ]
-            .map(|t| vec![false; n(t)]),
-            real_output_runs: Vec::new(),
+            is_output: types.map(|t| vec![false; n(t)]),
+            outputs_below: Default::default(),
         };
         for v in &md.variables {
             let i = v.vr as usize;
@@ -767,11 +802,9 @@ impl Checks {
                     if *positive {
                         lo = lo.max(f64::from_bits(1));
                     }
-                    c.real[i] = RealCheck {
-                        settable,
-                        lo,
-                        hi: max.unwrap_or(f64::MAX),
-                    };
+                    c.real.settable[i] = settable;
+                    c.real.lo[i] = lo;
+                    c.real.hi[i] = max.unwrap_or(f64::MAX);
                 }
                 Kind::Integer { min, max, .. } => {
                     c.integer[i] = IntegerCheck {
@@ -784,14 +817,14 @@ impl Checks {
                 Kind::String { .. } => {}
             }
         }
-        let mut vrs: Vec<usize> = md.output_reals.iter().map(|&v| v as usize).collect();
-        vrs.sort_unstable();
-        for vr in vrs {
-            match c.real_output_runs.last_mut() {
-                Some((_, end)) if *end == vr => *end += 1,
-                _ => c.real_output_runs.push((vr, vr + 1)),
-            }
-        }
+        c.outputs_below = types.map(|t| {
+            std::iter::once(0)
+                .chain(c.is_output[t.index()].iter().scan(0u32, |k, &o| {
+                    *k += o as u32;
+                    Some(*k)
+                }))
+                .collect()
+        });
         c
     }
 }
@@ -1560,7 +1593,7 @@ mod tests {
             else {
                 unreachable!()
             };
-            let c = md.checks().real[v.vr as usize];
+            let c = md.checks().real.get(v.vr as usize).unwrap();
             for s in states {
                 let settable = match v.causality {
                     Causality::Output | Causality::Constant => false,
@@ -1578,7 +1611,29 @@ mod tests {
                 }
             }
         }
-        assert_eq!(md.checks().real_output_runs, vec![(1, 2), (7, 8)]);
+        // The run check agrees with the per-value check, for every pair of neighbours.
+        let real = &md.checks().real;
+        let fast = |vr: usize, x: f64, s: MachineState| {
+            let c = real.get(vr).unwrap();
+            c.settable & s.bit() != 0 && x >= c.lo && x <= c.hi
+        };
+        for s in states {
+            for vr in 0..real.settable.len() - 1 {
+                for a in xs {
+                    assert_eq!(real.accepts_run(vr, &[a], s.bit()), fast(vr, a, s));
+                    for b in xs {
+                        assert_eq!(
+                            real.accepts_run(vr, &[a, b], s.bit()),
+                            fast(vr, a, s) && fast(vr + 1, b, s),
+                            "vr {vr}.. = [{a:?}, {b:?}] in {s:?}"
+                        );
+                    }
+                }
+            }
+        }
+        assert!(real.get(real.settable.len()).is_none());
+        assert_eq!(md.checks().outputs_below[0], [0, 0, 1, 1, 1, 1, 1, 1, 2]);
+        assert_eq!(md.checks().outputs_below[1], [0, 0, 0]);
         assert_eq!(
             md.checks().is_output[0],
             [false, true, false, false, false, false, false, true]

@@ -243,24 +243,32 @@ pub(crate) struct Instance<M: Fmi2Model> {
     string_out: Vec<CString>,
 }
 
-/// Whether every `reals[a..b]` of `runs` is finite: `x * 0.0` is 0 for finite `x` and NaN
-/// for NaN/+-inf, and NaN survives any sum, so four independent sums (SIMD-friendly, no
-/// branch per value) decide it.
-fn all_finite(reals: &[f64], runs: &[(usize, usize)]) -> bool {
-    let mut acc = [0.0f64; 4];
-    for &(a, b) in runs {
-        let run = &reals[a..b];
-        let mut chunks = run.chunks_exact(4);
-        for c in &mut chunks {
-            for k in 0..4 {
-                acc[k] += c[k] * 0.0;
-            }
-        }
-        for (k, x) in chunks.remainder().iter().enumerate() {
-            acc[k] += x * 0.0;
-        }
+/// Whether every value is finite, branch-free (LLVM vectorizes it): `|x| <= f64::MAX`
+/// fails for NaN and +-inf.
+#[inline]
+fn all_finite(x: &[f64]) -> bool {
+    let mut ok = true;
+    for &v in x {
+        ok &= v.abs() <= f64::MAX;
     }
-    (acc[0] + acc[1] + acc[2] + acc[3]) == 0.0
+    ok
+}
+
+/// `vrs` as the range `first..first + n` when it is one (hosts usually pass a vector's
+/// entries in vr order) and every vr in it is below `count`; `None` otherwise (including
+/// for an empty `vrs`), and the caller takes the per-value path.
+#[inline]
+fn as_run(vrs: &[u32], count: usize) -> Option<std::ops::Range<usize>> {
+    let &first = vrs.first()?;
+    // Branch-free (vectorized): any entry that is not first + i leaves a bit set.
+    let mut diff = 0u32;
+    for (i, &vr) in vrs.iter().enumerate() {
+        diff |= vr ^ first.wrapping_add(i as u32);
+    }
+    // end <= 2^32: the entries did not wrap past u32::MAX
+    let end = first as usize + vrs.len();
+    (diff == 0 && end <= count.min((u32::MAX as usize).saturating_add(1)))
+        .then_some(first as usize..end)
 }
 
 fn within(a: f64, b: f64) -> bool {
@@ -434,22 +442,6 @@ impl<M: Fmi2Model> Instance<M> {
         } else {
             return Ok(());
         }
-        // Never hand NaN/inf outputs to the host: a model that produced one is an error.
-        // Checked once per refresh, over runs of consecutive output vrs (a branch-free
-        // reduction); only a failure looks for the first offending output in vr order.
-        let desc = M::description();
-        let reals = &self.d.values.reals;
-        if !all_finite(reals, &desc.checks().real_output_runs) {
-            for &vr in desc.real_outputs() {
-                let x = reals[vr as usize];
-                if !x.is_finite() {
-                    let name = desc.variable(VarType::Real, vr).map_or("?", |v| v.name());
-                    return err(format!(
-                        "the model computed a non-finite output `{name}` (vr {vr}) = {x}"
-                    ));
-                }
-            }
-        }
         self.d.outputs_dirty = false;
         Ok(())
     }
@@ -468,14 +460,57 @@ impl<M: Fmi2Model> Instance<M> {
         Ok(any_output)
     }
 
+    /// Never hands NaN/inf to the host: a model that computed a non-finite output gets
+    /// fmi2Error when that output is read (inputs and parameters are finite by the checks
+    /// of `fmi2SetReal`). Fast path for a run of consecutive vrs: whether it holds an output
+    /// is one subtraction, and the values are checked and copied as slices.
+    #[inline]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Res {
+        if let Some(r) = as_run(vrs, self.d.values.reals.len()) {
+            let below = &M::description().checks().outputs_below[VarType::Real as usize];
+            if below[r.end] != below[r.start] {
+                self.refresh_outputs()?;
+            }
+            let src = &self.d.values.reals[r];
+            if !all_finite(src) {
+                return self.non_finite_output(vrs);
+            }
+            out.copy_from_slice(src);
+            return Ok(OK);
+        }
         if self.check_get(VarType::Real, vrs)? {
             self.refresh_outputs()?;
         }
+        let reals = &self.d.values.reals;
+        let mut ok = true;
         for (o, &vr) in out.iter_mut().zip(vrs) {
-            *o = self.d.values.reals[vr as usize];
+            *o = reals[vr as usize];
+            ok &= o.abs() <= f64::MAX;
+        }
+        if !ok {
+            out.fill(0.0);
+            return self.non_finite_output(vrs);
         }
         Ok(OK)
+    }
+
+    /// The error of a get whose values include a non-finite output (the first in `vrs`).
+    #[cold]
+    #[inline(never)]
+    fn non_finite_output(&self, vrs: &[u32]) -> Res {
+        let desc = M::description();
+        let reals = &self.d.values.reals;
+        let Some((vr, x)) = vrs
+            .iter()
+            .map(|&vr| (vr, reals[vr as usize]))
+            .find(|(_, x)| !x.is_finite())
+        else {
+            unreachable!("non_finite_output called without a non-finite value")
+        };
+        let name = desc.variable(VarType::Real, vr).map_or("?", |v| v.name());
+        err(format!(
+            "the model computed a non-finite output `{name}` (vr {vr}) = {x}"
+        ))
     }
 
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Res {
@@ -545,20 +580,30 @@ impl<M: Fmi2Model> Instance<M> {
         self.d.outputs_dirty = true;
     }
 
-    /// Fast path: per value one table lookup, a state-mask test and one range compare
-    /// (see `RealCheck`); any failure re-runs the descriptive checks for the message.
+    /// Fast path: a run of consecutive vrs is checked branch-free over slices of the
+    /// `RealChecks` table (state mask, one range compare per value) and copied as a slice;
+    /// other vr lists take one lookup per value. Any failure re-runs the descriptive checks
+    /// for the message, and nothing is stored unless every value passes.
+    #[inline]
     pub fn set_real(&mut self, vrs: &[u32], x: &[f64]) -> Res {
         let checks = &M::description().checks().real;
         let bit = self.d.machine.bit();
-        for (&vr, &xi) in vrs.iter().zip(x) {
-            match checks.get(vr as usize) {
-                Some(c) if c.settable & bit != 0 && xi >= c.lo && xi <= c.hi => {}
-                _ => return self.set_real_slow(vrs, x),
+        if let Some(r) = as_run(vrs, checks.settable.len()) {
+            if !checks.accepts_run(r.start, x, bit) {
+                return self.set_real_slow(vrs, x);
             }
-        }
-        let reals = &mut self.d.values.reals;
-        for (&vr, &xi) in vrs.iter().zip(x) {
-            reals[vr as usize] = xi;
+            self.d.values.reals[r].copy_from_slice(x);
+        } else {
+            for (&vr, &xi) in vrs.iter().zip(x) {
+                match checks.get(vr as usize) {
+                    Some(c) if c.settable & bit != 0 && xi >= c.lo && xi <= c.hi => {}
+                    _ => return self.set_real_slow(vrs, x),
+                }
+            }
+            let reals = &mut self.d.values.reals;
+            for (&vr, &xi) in vrs.iter().zip(x) {
+                reals[vr as usize] = xi;
+            }
         }
         self.mark_set();
         Ok(OK)
@@ -1006,21 +1051,39 @@ mod tests {
     }
 
     #[test]
-    fn all_finite_detects_every_non_finite_value_in_the_runs() {
-        let runs = [(1, 8), (9, 11)];
+    fn all_finite_detects_every_non_finite_value() {
         let base = vec![1.5; 12];
-        assert!(super::all_finite(&base, &runs));
+        assert!(super::all_finite(&base));
+        assert!(super::all_finite(&[]));
         for i in 0..12 {
             for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -f64::NAN] {
                 let mut v = base.clone();
                 v[i] = bad;
-                let in_run = runs.iter().any(|&(a, b)| (a..b).contains(&i));
-                assert_eq!(super::all_finite(&v, &runs), !in_run, "i = {i}, x = {bad}");
+                assert!(!super::all_finite(&v), "i = {i}, x = {bad}");
+                assert!(super::all_finite(&v[..i]));
             }
             let mut v = base.clone();
-            v[i] = f64::MAX;
-            assert!(super::all_finite(&v, &runs));
+            v[i] = -f64::MAX;
+            v[11 - i] = f64::MAX;
+            assert!(super::all_finite(&v));
         }
+    }
+
+    #[test]
+    fn as_run_finds_exactly_the_runs_of_known_vrs() {
+        use super::as_run;
+        assert_eq!(as_run(&[], 10), None);
+        assert_eq!(as_run(&[3], 10), Some(3..4));
+        assert_eq!(as_run(&[0, 1, 2, 3, 4], 5), Some(0..5));
+        assert_eq!(as_run(&[5, 6, 7], 10), Some(5..8));
+        assert_eq!(as_run(&[5, 6, 7], 7), None); // 7 is unknown
+        assert_eq!(as_run(&[9], 9), None);
+        assert_eq!(as_run(&[5, 7, 6], 10), None);
+        assert_eq!(as_run(&[5, 6, 6], 10), None);
+        assert_eq!(as_run(&[1, 0], 10), None);
+        // wrapping past u32::MAX is never a run of known vrs
+        assert_eq!(as_run(&[u32::MAX, 0], usize::MAX), None);
+        assert_eq!(as_run(&[u32::MAX], 10), None);
     }
 
     #[test]

@@ -322,10 +322,9 @@ impl Fmi2Model for UuvController {
         time: f64,
     ) -> Result<(), String> {
         let (meas, reference) = st.inputs(values, time);
-        let out = st
-            .controller
-            .output(&st.state, &meas, &reference)
-            .map_err(|e| e.to_string())?;
+        // Borrow the result in place (moving it would copy it).
+        let r = st.controller.output(&st.state, &meas, &reference);
+        let out = r.as_ref().map_err(|e| e.to_string())?;
         set_v5(values, vr::TAU, &out.tau);
         set_v5(values, vr::E, &out.e);
         set_v5(values, vr::S, &out.s);

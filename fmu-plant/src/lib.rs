@@ -12,14 +12,16 @@ use uuv::scenario::Disturbance;
 use uuv::vehicle::VehicleParams;
 use uuv::{AXIS_LABELS, Vector5, axis_unit};
 
-/// Real value references (dense from 0); a 5-vector `x[1..5]` takes `X .. X + 5`.
+/// Real value references (dense from 0); a 5-vector `x[1..5]` takes `X .. X + 5`. eta,
+/// eta_dot and eta_ddot are consecutive (10..25), in the order of the controller's inputs, so
+/// a master passes them on as one block.
 pub mod vr {
     pub const TAU: u32 = 0;
     pub const TAU_EXT: u32 = 5;
     pub const ETA: u32 = 10;
-    pub const NU: u32 = 15;
-    pub const ETA_DOT: u32 = 20;
-    pub const ETA_DDOT: u32 = 25;
+    pub const ETA_DOT: u32 = 15;
+    pub const ETA_DDOT: u32 = 20;
+    pub const NU: u32 = 25;
     pub const TAU_D: u32 = 30;
     pub const M: u32 = 35;
     pub const IY: u32 = 36;
@@ -87,9 +89,9 @@ static DESCRIPTION: LazyLock<ModelDescription> = LazyLock::new(|| {
     .real_vector::<5>("tau", vr::TAU, input("Body-frame control force/moment", force))
     .real_vector::<5>("tau_ext", vr::TAU_EXT, input("Extra external body-frame force/moment (added to tau and the disturbance)", force))
     .real_vector::<5>("eta", vr::ETA, output("Earth-frame (NED) position and attitude", |i| axis_unit(i, "m", "rad"), &[]))
-    .real_vector::<5>("nu", vr::NU, output("Body-frame velocity", |i| axis_unit(i, "m/s", "rad/s"), &[]))
     .real_vector::<5>("eta_dot", vr::ETA_DOT, output("Earth-frame velocity J(eta) nu", |i| axis_unit(i, "m/s", "rad/s"), &[]))
     .real_vector::<5>("eta_ddot", vr::ETA_DDOT, output("Earth-frame acceleration with the current tau applied (direct feedthrough)", |i| axis_unit(i, "m/s2", "rad/s2"), &TAU_INPUTS))
+    .real_vector::<5>("nu", vr::NU, output("Body-frame velocity", |i| axis_unit(i, "m/s", "rad/s"), &[]))
     .real_vector::<5>("tau_d", vr::TAU_D, output("Ocean disturbance being applied (eq. 29, times the scale)", force, &[]))
     .real(RealVar::parameter("m", vr::M, "Rigid-body mass").unit("kg").start(d.mass).positive())
     .real(RealVar::parameter("Iy", vr::IY, "Pitch moment of inertia").unit("kg.m2").start(d.iy).positive())
@@ -178,10 +180,11 @@ impl Fmi2Model for UuvPlant {
     }
 
     fn update_outputs(state: &PlantFmuState, values: &mut Values, time: f64) -> Result<(), String> {
-        let out = state
+        // Borrow the result in place: moving `Result<PlantOutputs>` costs three 200-byte copies.
+        let r = state
             .plant
-            .outputs(time, &state.x, &Self::applied_force(values))
-            .map_err(|e| e.to_string())?;
+            .outputs(time, &state.x, &Self::applied_force(values));
+        let out = r.as_ref().map_err(|e| e.to_string())?;
         set_v5(values, vr::ETA, &out.eta);
         set_v5(values, vr::NU, &out.nu);
         set_v5(values, vr::ETA_DOT, &out.eta_dot);

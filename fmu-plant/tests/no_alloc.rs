@@ -30,7 +30,7 @@ fn set_real_do_step_get_real_do_not_allocate_after_the_first_step() {
     assert_eq!(p.exit_initialization_mode(), OK);
 
     let tau_vrs = vrs::<5>(vr::TAU);
-    // eta, nu, eta_dot, eta_ddot, tau_d: every output (10..35).
+    // eta, eta_dot, eta_ddot, nu, tau_d: every output (10..35).
     let out_vrs = vrs::<25>(vr::ETA);
     let mut out = [0.0; 25];
     assert_eq!(p.set_real(&tau_vrs, &[0.0; 5]), OK);
@@ -46,7 +46,7 @@ fn set_real_do_step_get_real_do_not_allocate_after_the_first_step() {
             (t).sin(),
             (2.0 * t).cos(),
             0.5,
-            -20.0 * out[3] - 5.0 * out[13],
+            -20.0 * out[3] - 5.0 * out[8], // theta, theta_dot
             -2.0 * out[4],
         ];
         assert_eq!(p.set_real(&tau_vrs, &tau), OK, "set tau at t = {t}");

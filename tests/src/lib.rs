@@ -130,9 +130,9 @@ pub mod plant {
         pub const TAU: u32 = 0;
         pub const TAU_EXT: u32 = 5;
         pub const ETA: u32 = 10;
-        pub const NU: u32 = 15;
-        pub const ETA_DOT: u32 = 20;
-        pub const ETA_DDOT: u32 = 25;
+        pub const ETA_DOT: u32 = 15;
+        pub const ETA_DDOT: u32 = 20;
+        pub const NU: u32 = 25;
         pub const TAU_D: u32 = 30;
         pub const M: u32 = 35;
         pub const IY: u32 = 36;
@@ -1164,7 +1164,7 @@ impl CsSlave for InstanceCS {
     }
 }
 
-/// Plant outputs eta, nu, eta_dot, eta_ddot, tau_d (contiguous value references 10..35).
+/// Plant outputs eta, eta_dot, eta_ddot, nu, tau_d (contiguous value references 10..35).
 const PLANT_OUTPUTS: [u32; 25] = consecutive_const(plant::vr::ETA);
 /// Controller inputs eta, eta_dot, eta_ddot (0..15).
 const CONTROLLER_MEASUREMENT: [u32; 15] = consecutive_const(controller::vr::ETA);
@@ -1227,12 +1227,9 @@ impl<P: CsSlave, C: CsSlave> ClosedLoop<P, C> {
             "plant fmi2GetReal(outputs)",
             t,
         )?;
-        // eta, eta_dot, eta_ddot: plant vrs 10..15, 20..25, 25..30 -> p[0..5], p[10..20].
-        let mut meas = [0.0; 15];
-        meas[..5].copy_from_slice(&p[0..5]);
-        meas[5..].copy_from_slice(&p[10..20]);
+        // eta, eta_dot, eta_ddot: plant vrs 10..25 = p[0..15], the controller's inputs 0..15.
         check(
-            self.controller.set_reals(&CONTROLLER_MEASUREMENT, &meas),
+            self.controller.set_reals(&CONTROLLER_MEASUREMENT, &p[..15]),
             "controller fmi2SetReal(eta, eta_dot, eta_ddot)",
             t,
         )?;
@@ -1246,9 +1243,9 @@ impl<P: CsSlave, C: CsSlave> ClosedLoop<P, C> {
             t,
             plant: PlantOutputs {
                 eta: v5(&p[0..]),
-                nu: v5(&p[5..]),
-                eta_dot: v5(&p[10..]),
-                eta_ddot: v5(&p[15..]),
+                eta_dot: v5(&p[5..]),
+                eta_ddot: v5(&p[10..]),
+                nu: v5(&p[15..]),
                 tau_d: v5(&p[20..]),
             },
             control: ControlOutput {
