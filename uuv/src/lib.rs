@@ -16,6 +16,7 @@ pub mod error;
 pub mod plant;
 pub mod scenario;
 pub mod sim;
+pub mod trig;
 pub mod vehicle;
 
 pub use error::ModelError;

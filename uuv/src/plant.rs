@@ -154,7 +154,9 @@ impl Plant {
     }
 
     /// One classical fourth-order Runge-Kutta step. k2 and k3 share the stage time t + dt/2,
-    /// so the disturbance is evaluated three times, not four.
+    /// so the disturbance is evaluated at three times, from one libm call
+    /// (`Disturbance::at_rk4_stages`); the stages' attitudes follow from the first stage's by
+    /// angle addition (`Attitude::moved`), so a sub-step makes 3 libm calls instead of 11.
     fn rk4(
         &self,
         t: f64,
@@ -162,18 +164,26 @@ impl Plant {
         x: &PlantState,
         tau: &Vector5,
     ) -> Result<PlantState, ModelError> {
-        let add = |a: &PlantState, k: &PlantState, c: f64| PlantState {
-            eta: a.eta + k.eta * c,
-            nu: a.nu + k.nu * c,
+        let [d0, d_mid, d_end] = self.disturbance.at_rk4_stages(t, dt);
+        let tau_mid = tau + d_mid;
+        let att1 = Attitude::new(&x.eta)?;
+        let k1 = self.derivative_at(&att1, x, &(tau + d0));
+        // x + c k, and its attitude moved from the first stage's by c k_theta, c k_psi
+        let stage = |k: &PlantState, c: f64| -> Result<(PlantState, Attitude), ModelError> {
+            let dk = k.eta * c;
+            let xs = PlantState {
+                eta: x.eta + dk,
+                nu: x.nu + k.nu * c,
+            };
+            let att = att1.moved(&xs.eta, dk[3], dk[4])?;
+            Ok((xs, att))
         };
-        let stage = |x: &PlantState, tau_total: &Vector5| -> Result<PlantState, ModelError> {
-            Ok(self.derivative_at(&Attitude::new(&x.eta)?, x, tau_total))
-        };
-        let tau_mid = tau + self.disturbance.at(t + 0.5 * dt);
-        let k1 = stage(x, &(tau + self.disturbance.at(t)))?;
-        let k2 = stage(&add(x, &k1, 0.5 * dt), &tau_mid)?;
-        let k3 = stage(&add(x, &k2, 0.5 * dt), &tau_mid)?;
-        let k4 = stage(&add(x, &k3, dt), &(tau + self.disturbance.at(t + dt)))?;
+        let (x2, att2) = stage(&k1, 0.5 * dt)?;
+        let k2 = self.derivative_at(&att2, &x2, &tau_mid);
+        let (x3, att3) = stage(&k2, 0.5 * dt)?;
+        let k3 = self.derivative_at(&att3, &x3, &tau_mid);
+        let (x4, att4) = stage(&k3, dt)?;
+        let k4 = self.derivative_at(&att4, &x4, &(tau + d_end));
         Ok(PlantState {
             eta: x.eta + (k1.eta + (k2.eta + k3.eta) * 2.0 + k4.eta) * (dt / 6.0),
             nu: x.nu + (k1.nu + (k2.nu + k3.nu) * 2.0 + k4.nu) * (dt / 6.0),
@@ -231,6 +241,65 @@ mod tests {
                 "error ratio {ratio} (errors {e1} {e2} {e3})"
             );
         }
+    }
+
+    /// Classical RK4 as in the textbook: every stage evaluates its own attitude and the
+    /// disturbance at its own time with libm.
+    fn rk4_textbook(p: &Plant, t: f64, dt: f64, x: &PlantState, tau: &Vector5) -> PlantState {
+        let f = |t: f64, x: &PlantState| p.derivative(t, x, tau).unwrap();
+        let add = |k: &PlantState, c: f64| PlantState {
+            eta: x.eta + k.eta * c,
+            nu: x.nu + k.nu * c,
+        };
+        let k1 = f(t, x);
+        let k2 = f(t + 0.5 * dt, &add(&k1, 0.5 * dt));
+        let k3 = f(t + 0.5 * dt, &add(&k2, 0.5 * dt));
+        let k4 = f(t + dt, &add(&k3, dt));
+        PlantState {
+            eta: x.eta + (k1.eta + (k2.eta + k3.eta) * 2.0 + k4.eta) * (dt / 6.0),
+            nu: x.nu + (k1.nu + (k2.nu + k3.nu) * 2.0 + k4.nu) * (dt / 6.0),
+        }
+    }
+
+    #[test]
+    fn rk4_with_moved_attitudes_is_the_textbook_rk4() {
+        // From a range of states and step sizes (dt = 0.1 takes the libm fallback for the
+        // disturbance and, at these rates, for some attitudes), one step each way.
+        let p = plant();
+        let tau = Vector5::new(10.0, -5.0, 20.0, -0.4, -0.3);
+        let mut worst = 0.0f64;
+        for k in 0..2000 {
+            let a = k as f64 * 0.37;
+            let x = PlantState {
+                eta: Vector5::new(
+                    a.sin(),
+                    a.cos(),
+                    0.1 * a,
+                    1.2 * (0.7 * a).sin(),
+                    3.0 * a.cos(),
+                ),
+                nu: Vector5::new(
+                    0.5 * a.cos(),
+                    -0.3,
+                    0.2 * a.sin(),
+                    0.8 * (1.3 * a).cos(),
+                    -1.5 * a.sin(),
+                ),
+            };
+            for dt in [1e-4, 1e-3, 1e-2, 0.1] {
+                let t = 0.5 * a;
+                let fast = p.rk4(t, dt, &x, &tau).unwrap();
+                let slow = rk4_textbook(&p, t, dt, &x, &tau);
+                let scale = 1.0 + x.eta.abs().max() + x.nu.abs().max();
+                let d = (fast.eta - slow.eta)
+                    .abs()
+                    .max()
+                    .max((fast.nu - slow.nu).abs().max());
+                assert!(d <= 1e-15 * scale, "k = {k}, dt = {dt}: {d:e}");
+                worst = worst.max(d / scale);
+            }
+        }
+        println!("max relative |rk4 - textbook rk4| {worst:e}");
     }
 
     #[test]

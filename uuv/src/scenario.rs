@@ -3,8 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::Vector5;
-use std::f64::consts::{FRAC_1_SQRT_2, PI};
+use crate::{Vector5, trig};
+use std::f64::consts::FRAC_1_SQRT_2;
 
 /// The body-frame disturbance tau'_d(t) of eq. 29 [N, N, N, N.m, N.m], with an on/off switch
 /// and a scale factor.
@@ -23,7 +23,7 @@ impl Default for Disturbance {
     }
 }
 
-/// sin(pi/6) = cos(pi/3) and cos(pi/6) = sin(pi/3) = sqrt(3)/2 (correctly rounded).
+/// sin(pi/6) = cos(pi/3) = 1/2 and cos(pi/6) = sin(pi/3) = sqrt(3)/2 (correctly rounded).
 const SIN_PI_6: f64 = 0.5;
 const COS_PI_6: f64 = 0.866_025_403_784_438_6;
 
@@ -35,23 +35,43 @@ impl Disturbance {
     ///      4 + 2 cos(t/2 - pi/4), 3 + 2 sin(t/2 + pi/6)]
     /// ```
     ///
-    /// evaluated with two libm calls instead of five: the surge term as printed, the others
-    /// from one `sin_cos(t/2)`, the angles t, 2t by the double-angle formulas, 3t = 2t + t and
-    /// the constant phases by angle addition (agrees with the direct formula to ~1e-14; see
-    /// the tests).
+    /// evaluated with one libm call instead of five: `sin_cos(t/2)`, then t, 2t, 4t by the
+    /// double-angle formulas, 3t = 2t + t and the constant phases by angle addition. This is
+    /// closer to the exact value than the printed formula in floating point, whose arguments
+    /// `k t - phase` are rounded before the sine (see the tests).
     pub fn at(&self, t: f64) -> Vector5 {
         if !self.enabled {
             return Vector5::zeros();
         }
-        // sin(2a) = 2 sin a cos a, cos(2a) = (cos a - sin a)(cos a + sin a).
-        let double = |(s, c): (f64, f64)| (2.0 * s * c, (c - s) * (c + s));
-        let (s_half, c_half) = (0.5 * t).sin_cos();
-        let (s1, c1) = double((s_half, c_half));
-        let (s2, c2) = double((s1, c1));
-        // sin(3t) = sin 2t cos t + cos 2t sin t, cos(3t) = cos 2t cos t - sin 2t sin t.
-        let (s3, c3) = (s2 * c1 + c2 * s1, c2 * c1 - s2 * s1);
+        self.from_half_angle((0.5 * t).sin_cos())
+    }
+
+    /// [`Disturbance::at`] at the three RK4 stage times t, t + dt/2 and t + dt. The later two
+    /// half angles follow from the first by angle addition (`trig::advance_small`; libm when
+    /// dt/2 exceeds `trig::SMALL_ANGLE`), so a plant sub-step costs one libm call here.
+    pub fn at_rk4_stages(&self, t: f64, dt: f64) -> [Vector5; 3] {
+        if !self.enabled {
+            return [Vector5::zeros(); 3];
+        }
+        let half = (0.5 * t).sin_cos();
+        let later =
+            |d: f64, t1: f64| trig::advance_small(half, d).unwrap_or_else(|| (0.5 * t1).sin_cos());
+        [
+            self.from_half_angle(half),
+            self.from_half_angle(later(0.25 * dt, t + 0.5 * dt)),
+            self.from_half_angle(later(0.5 * dt, t + dt)),
+        ]
+    }
+
+    /// Eq. 29 from (sin t/2, cos t/2).
+    fn from_half_angle(&self, (s_half, c_half): (f64, f64)) -> Vector5 {
+        let (s1, c1) = trig::double_angle((s_half, c_half));
+        let (s2, c2) = trig::double_angle((s1, c1));
+        let (s4, c4) = trig::double_angle((s2, c2));
+        let (s3, c3) = trig::add_angles((s2, c2), (s1, c1));
         Vector5::new(
-            2.0 + 6.0 * (4.0 * t - PI / 3.0).sin(),
+            // sin(4t - pi/3) = sin 4t cos(pi/3) - cos 4t sin(pi/3)
+            2.0 + 6.0 * (s4 * SIN_PI_6 - c4 * COS_PI_6),
             // cos(2t - pi/6) = cos 2t cos(pi/6) + sin 2t sin(pi/6)
             3.0 + 2.0 * (c2 * COS_PI_6 + s2 * SIN_PI_6),
             // sin(3t - pi/4) = (sin 3t - cos 3t) / sqrt 2
@@ -112,6 +132,7 @@ impl PaperReference {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::PI;
 
     #[test]
     fn reference_matches_paper_at_zero() {
@@ -145,22 +166,54 @@ mod tests {
         )
     }
 
-    /// Eq. 29 with the phases expanded and libm's sin/cos of the exact angles t/2, t, 2t
-    /// (3t = 2t + t by angle addition, as 3t itself is rounded): free of the rounding of
-    /// k t - phase that [`eq_29`] has, so it checks the double-angle chain alone.
+    /// Eq. 29 with the phases expanded and libm's sin/cos of the exact angles t/2, t, 2t, 4t
+    /// (multiplying by a power of two is exact; 3t = 2t + t by angle addition, as 3t itself
+    /// is rounded): free of the rounding of k t - phase that [`eq_29`] has, so it checks the
+    /// double-angle chain alone.
     fn eq_29_expanded(t: f64) -> Vector5 {
         let sc = |x: f64| x.sin_cos();
-        let ((s2, c2), (s1, c1), (sh, ch)) = (sc(2.0 * t), sc(t), sc(0.5 * t));
+        let ((s4, c4), (s2, c2), (s1, c1), (sh, ch)) =
+            (sc(4.0 * t), sc(2.0 * t), sc(t), sc(0.5 * t));
         let (s3, c3) = (s2 * c1 + c2 * s1, c2 * c1 - s2 * s1);
         let (sp6, cp6) = (PI / 6.0).sin_cos();
         let (sp4, cp4) = (PI / 4.0).sin_cos();
+        let (sp3, cp3) = (PI / 3.0).sin_cos();
         Vector5::new(
-            2.0 + 6.0 * (4.0 * t - PI / 3.0).sin(),
+            2.0 + 6.0 * (s4 * cp3 - c4 * sp3),
             3.0 + 2.0 * (c2 * cp6 + s2 * sp6),
             5.0 + 4.0 * (s3 * cp4 - c3 * sp4),
             4.0 + 2.0 * (ch * cp4 + sh * sp4),
             3.0 + 2.0 * (sh * cp6 + ch * sp6),
         )
+    }
+
+    #[test]
+    fn rk4_stage_disturbances_are_eq_29_at_the_stage_times() {
+        let d = Disturbance::default();
+        let mut worst = 0.0f64;
+        // dt = 0.2: dt/2 > trig::SMALL_ANGLE, the libm fallback
+        for dt in [1e-6, 1e-3, 0.01, 0.05, 0.2] {
+            for k in 0..20_000 {
+                let t = 0.05 * k as f64;
+                let [a, b, c] = d.at_rk4_stages(t, dt);
+                assert_eq!(a, d.at(t));
+                // angle addition of the exact t/2 + dt/4 against libm of the rounded
+                // t + dt/2: differ by that rounding (an ulp of t) times |d tau_d/dt| <= 24
+                let tol = 1e-14 + 24.0 * t * f64::EPSILON;
+                let (eb, ec) = (
+                    (b - d.at(t + 0.5 * dt)).abs().max(),
+                    (c - d.at(t + dt)).abs().max(),
+                );
+                assert!(eb <= tol && ec <= tol, "t = {t}, dt = {dt}: {eb:e} {ec:e}");
+                worst = worst.max(eb).max(ec);
+            }
+        }
+        let off = Disturbance {
+            enabled: false,
+            scale: 1.0,
+        };
+        assert_eq!(off.at_rk4_stages(3.0, 1e-3), [Vector5::zeros(); 3]);
+        println!("max |stage - at(stage time)| {worst:e}");
     }
 
     #[test]
@@ -177,13 +230,11 @@ mod tests {
         for k in 0..=1_000_000 {
             let t = k as f64 * 1e-3 + 1e-7 * (k % 7) as f64;
             let fast = d.at(t);
-            // The 4t term is libm's sine of the printed argument, bit for bit.
-            assert_eq!(fast[0], eq_29(t)[0], "t = {t}");
             worst = worst.max((fast - eq_29_expanded(t)).abs().max());
-            // As printed, 2t - pi/6 etc. are rounded to an ulp of k t (2.3e-13 for 3t at
+            // As printed, 4t - pi/3 etc. are rounded to an ulp of k t (4.5e-13 for 4t at
             // t = 1000) before the sine: allow that rounding times the amplitude.
             let printed = (fast - eq_29(t)).abs().max();
-            let arg_rounding = 4.0 * (3.0 * t).max(1.0) * f64::EPSILON;
+            let arg_rounding = 6.0 * (4.0 * t).max(1.0) * f64::EPSILON;
             assert!(printed <= 1e-14 + arg_rounding, "t = {t}: {printed:e}");
             worst_printed = worst_printed.max(printed);
         }
@@ -191,11 +242,78 @@ mod tests {
         println!("max |fast - eq. 29| {worst:e} (expanded), {worst_printed:e} (as printed)");
     }
 
+    /// Eq. 29 at a few times, from mpmath at 40 digits of the exact double t
+    /// (`2 + 6*sin(4*T - pi/3)` etc. with `T = mpf(float(t))`), rounded to 25 digits.
+    const EXACT: [(f64, [f64; 5]); 5] = [
+        (
+            1.0,
+            [
+                3.126024398213407448843957,
+                3.188509962516970144368029,
+                8.199269289320829738910658,
+                5.919099259969580889032306,
+                4.707971953198926479180548,
+            ],
+        ),
+        (
+            0.25,
+            [
+                1.716919818792975680271657,
+                4.999443123634787301408353,
+                4.858436914530784006133911,
+                5.579496096389302843532366,
+                4.208140639872647140318076,
+            ],
+        ),
+        (
+            12.345,
+            [
+                -3.611389546564840672348456,
+                4.136629632640039828320018,
+                1.029384694835320480072173,
+                5.249346231644428903950375,
+                3.802559270002978908145096,
+            ],
+        ),
+        (
+            100.0,
+            [
+                2.176761763758807208379104,
+                2.970536508719493741948607,
+                2.234762141633198592957809,
+                4.993613968189096269151445,
+                3.510519451248457384690651,
+            ],
+        ),
+        (
+            999.999,
+            [
+                3.765356003311222873457735,
+                3.297536976295269225296364,
+                8.386012699557277314378909,
+                2.08881358935884058856405,
+                1.306477955157583366162203,
+            ],
+        ),
+    ];
+
     #[test]
     fn disturbance_matches_eq_29() {
-        let d = Disturbance::default().at(1.0);
-        let expected = 2.0 + 6.0 * (4.0 - PI / 3.0).sin();
-        assert_eq!(d[0], expected);
+        let d = Disturbance::default();
+        for (t, exact) in EXACT {
+            let (fast, printed) = (d.at(t), eq_29(t));
+            for i in 0..5 {
+                // The double-angle chain multiplies the angle error of sin_cos(t/2) by up
+                // to 8 (4t): a few ulp of the amplitude, growing with t only through libm.
+                let err = (fast[i] - exact[i]).abs();
+                assert!(err <= 8.0 * f64::EPSILON * 6.0, "t = {t}, [{i}]: {err:e}");
+                println!(
+                    "t = {t:8}, [{i}]: |at - exact| = {err:.1e}, |printed - exact| = {:.1e}",
+                    (printed[i] - exact[i]).abs()
+                );
+            }
+        }
+        let d = d.at(1.0);
         let off = Disturbance {
             enabled: false,
             scale: 1.0,

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{ModelError, check_finite};
-use crate::{Matrix5, Vector5};
+use crate::{Matrix5, Vector5, trig};
 
 /// The pitch domain is |theta| < pi/2 with cos(theta) at least this (|theta| below about
 /// 89.99994 deg): J is singular at +-pi/2 and Euler angles beyond it are not this model's.
@@ -283,6 +283,23 @@ impl Attitude {
         let (sth, cth) = check_pitch(eta[3])?;
         let (sps, cps) = eta[4].sin_cos();
         Ok(Attitude { sth, cth, sps, cps })
+    }
+
+    /// The attitude of `eta`, which is this attitude's eta moved by `d_theta` in pitch and
+    /// `d_psi` in yaw (an RK4 stage: eta + c dt k): by angle addition
+    /// (`trig::advance_small`) when both moves are small and the pitch is clear of the
+    /// singularity, otherwise [`Attitude::new`] of `eta` (same errors).
+    #[inline]
+    pub fn moved(&self, eta: &Vector5, d_theta: f64, d_psi: f64) -> Result<Self, ModelError> {
+        if eta[3].abs() < 1.5
+            && let (Some((sth, cth)), Some((sps, cps))) = (
+                trig::advance_small((self.sth, self.cth), d_theta),
+                trig::advance_small((self.sps, self.cps), d_psi),
+            )
+        {
+            return Ok(Attitude { sth, cth, sps, cps });
+        }
+        Attitude::new(eta)
     }
 
     /// J(eta) = blkdiag(R(theta, psi), diag(1, 1/cos(theta))) of eq. 1 (phi = 0).
