@@ -43,7 +43,7 @@ impl Disturbance {
         if !self.enabled {
             return Vector5::zeros();
         }
-        self.from_half_angle((0.5 * t).sin_cos())
+        self.at_half_angle((0.5 * t).sin_cos())
     }
 
     /// [`Disturbance::at`] at the three RK4 stage times t, t + dt/2 and t + dt. The later two
@@ -57,14 +57,14 @@ impl Disturbance {
         let later =
             |d: f64, t1: f64| trig::advance_small(half, d).unwrap_or_else(|| (0.5 * t1).sin_cos());
         [
-            self.from_half_angle(half),
-            self.from_half_angle(later(0.25 * dt, t + 0.5 * dt)),
-            self.from_half_angle(later(0.5 * dt, t + dt)),
+            self.at_half_angle(half),
+            self.at_half_angle(later(0.25 * dt, t + 0.5 * dt)),
+            self.at_half_angle(later(0.5 * dt, t + dt)),
         ]
     }
 
     /// Eq. 29 from (sin t/2, cos t/2).
-    fn from_half_angle(&self, (s_half, c_half): (f64, f64)) -> Vector5 {
+    fn at_half_angle(&self, (s_half, c_half): (f64, f64)) -> Vector5 {
         let (s1, c1) = trig::double_angle((s_half, c_half));
         let (s2, c2) = trig::double_angle((s1, c1));
         let (s4, c4) = trig::double_angle((s2, c2));
@@ -243,7 +243,9 @@ mod tests {
     }
 
     /// Eq. 29 at a few times, from mpmath at 40 digits of the exact double t
-    /// (`2 + 6*sin(4*T - pi/3)` etc. with `T = mpf(float(t))`), rounded to 25 digits.
+    /// (`2 + 6*sin(4*T - pi/3)` etc. with `T = mpf(float(t))`), as printed to 25 digits (the
+    /// compiler rounds each to the nearest double).
+    #[allow(clippy::excessive_precision)]
     const EXACT: [(f64, [f64; 5]); 5] = [
         (
             1.0,
