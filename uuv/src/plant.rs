@@ -94,7 +94,7 @@ impl Plant {
     /// disturbance: eta_dot = J nu, nu_dot = M'^-1 (tau_total - C' nu - D' nu - g').
     fn derivative_at(&self, att: &Attitude, state: &PlantState, tau_total: &Vector5) -> PlantState {
         PlantState {
-            eta: att.j() * state.nu,
+            eta: att.j_mul(&state.nu),
             nu: self.vehicle.nu_dot_at(att, &state.nu, tau_total),
         }
     }
@@ -110,7 +110,7 @@ impl Plant {
         let tau_d = self.disturbance.at(t);
         let d = self.derivative_at(&att, state, &(tau + tau_d));
         // eta_ddot = J nu_dot + J_dot nu (time derivative of eq. 1).
-        let eta_ddot = att.j() * d.nu + att.j_dot(&d.eta) * state.nu;
+        let eta_ddot = att.j_mul(&d.nu) + att.j_dot_mul(&d.eta, &state.nu);
         let out = PlantOutputs {
             eta: state.eta,
             nu: state.nu,

@@ -223,10 +223,9 @@ impl Vehicle {
 
     /// F of eq. 9 alone (what the control law of eq. 17 needs), from the shared attitude.
     pub fn earth_frame_f(&self, att: &Attitude, nu: &Vector5) -> Result<Vector5, ModelError> {
-        let j = att.j();
-        let eta_dot = j * nu;
+        let eta_dot = att.j_mul(nu);
         let body = -(self.coriolis(nu) + self.damping(nu) + self.restoring_at(att));
-        let f = j * body.component_div(&self.m_diag) + att.j_dot(&eta_dot) * nu;
+        let f = att.j_mul(&body.component_div(&self.m_diag)) + att.j_dot_mul(&eta_dot, nu);
         check_finite(&f, "F(eta, nu)")?;
         Ok(f)
     }
@@ -354,6 +353,54 @@ impl Attitude {
         );
         jd
     }
+
+    // The products below are J v, J^-1 v and J_dot v with the zero blocks of eq. 1 skipped
+    // (a dense 5x5 product is 25 multiplications; these are 9 to 13), for the hot paths:
+    // the plant's derivative at every RK4 stage and the FTDSMC law.
+
+    /// J(eta) v.
+    #[inline]
+    pub fn j_mul(&self, v: &Vector5) -> Vector5 {
+        let Attitude { sth, cth, sps, cps } = *self;
+        Vector5::new(
+            cps * cth * v[0] - sps * v[1] + cps * sth * v[2],
+            sps * cth * v[0] + cps * v[1] + sps * sth * v[2],
+            -sth * v[0] + cth * v[2],
+            v[3],
+            v[4] / cth,
+        )
+    }
+
+    /// J^-1(eta) v.
+    #[inline]
+    pub fn j_inverse_mul(&self, v: &Vector5) -> Vector5 {
+        let Attitude { sth, cth, sps, cps } = *self;
+        Vector5::new(
+            cps * cth * v[0] + sps * cth * v[1] - sth * v[2],
+            -sps * v[0] + cps * v[1],
+            cps * sth * v[0] + sps * sth * v[1] + cth * v[2],
+            v[3],
+            cth * v[4],
+        )
+    }
+
+    /// J_dot(eta, eta_dot) v (the matrix of [`Attitude::j_dot`]).
+    #[inline]
+    pub fn j_dot_mul(&self, eta_dot: &Vector5, v: &Vector5) -> Vector5 {
+        let Attitude { sth, cth, sps, cps } = *self;
+        let (th_dot, ps_dot) = (eta_dot[3], eta_dot[4]);
+        let r00 = -cps * sth * th_dot - sps * cth * ps_dot;
+        let r02 = cps * cth * th_dot - sps * sth * ps_dot;
+        let r10 = -sps * sth * th_dot + cps * cth * ps_dot;
+        let r12 = sps * cth * th_dot + cps * sth * ps_dot;
+        Vector5::new(
+            r00 * v[0] - cps * ps_dot * v[1] + r02 * v[2],
+            r10 * v[0] - sps * ps_dot * v[1] + r12 * v[2],
+            -cth * th_dot * v[0] - sth * th_dot * v[2],
+            0.0,
+            sth / (cth * cth) * th_dot * v[4],
+        )
+    }
 }
 
 /// J(eta) of eq. 1: [`Attitude::j`] of `Attitude::new(eta)`.
@@ -422,6 +469,33 @@ mod tests {
             let err = j_matrix(&eta).unwrap() * j_inverse(&eta).unwrap() - Matrix5::identity();
             assert!(err.abs().max() < 1e-12, "J J^-1 - I = {err}");
         }
+    }
+
+    #[test]
+    fn sparse_products_equal_the_dense_matrices() {
+        // J v, J^-1 v, J_dot v without the zero blocks: equal to the dense products up to
+        // the order of rounding (a few ulp of the largest term).
+        let mut rng = Rng::new(17);
+        let mut worst = 0.0f64;
+        for _ in 0..10_000 {
+            let att = Attitude::new(&rng.eta()).unwrap();
+            let (v, eta_dot) = (rng.vector(-5.0, 5.0), rng.vector(-2.0, 2.0));
+            let cases = [
+                (att.j_mul(&v), att.j() * v),
+                (att.j_inverse_mul(&v), att.j_inverse() * v),
+                (att.j_dot_mul(&eta_dot, &v), att.j_dot(&eta_dot) * v),
+            ];
+            for (i, (sparse, dense)) in cases.iter().enumerate() {
+                let scale = 1.0 + dense.abs().max() + v.abs().max() / att.cth.powi(2);
+                let err = (sparse - dense).abs().max() / scale;
+                assert!(
+                    err <= 4.0 * f64::EPSILON,
+                    "product {i}: {sparse} vs {dense}"
+                );
+                worst = worst.max(err);
+            }
+        }
+        println!("max relative |sparse - dense| {worst:e}");
     }
 
     #[test]

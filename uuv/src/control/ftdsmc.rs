@@ -206,11 +206,12 @@ impl Ftdsmc {
         sig: &Signals,
     ) -> Result<Vector5, ModelError> {
         let att = Attitude::new(&meas.eta)?;
-        let j_inv = att.j_inverse();
-        let nu = j_inv * meas.eta_dot;
+        let nu = att.j_inverse_mul(&meas.eta_dot);
         let f = self.nominal.earth_frame_f(&att, &nu)?;
         let accel = -f - sig.eps_over_varsigma + st.tau_s;
-        let tau = (j_inv * accel).component_mul(self.nominal.m_diag());
+        let tau = att
+            .j_inverse_mul(&accel)
+            .component_mul(self.nominal.m_diag());
         let tau = saturate(&tau, &self.saturation);
         check_finite(&tau, "tau")?;
         Ok(tau)
