@@ -342,7 +342,7 @@ macro_rules! get_fn {
         ) -> fmi2Status {
             // SAFETY: forwarded contract; arrays have `nvr` elements.
             unsafe {
-                with_instance::<M>(c, $name, const { allowed::of($name) }, |i| {
+                with_instance::<M>(c, $name, const { allowed::of($name) }, move |i| {
                     let (Some(vrs), Some(out)) = (slice(vr, nvr), slice_mut(value, nvr)) else {
                         return null_array();
                     };
@@ -408,7 +408,7 @@ macro_rules! set_fn {
         ) -> fmi2Status {
             // SAFETY: forwarded contract; arrays have `nvr` elements.
             unsafe {
-                with_instance::<M>(c, $name, const { allowed::of($name) }, |i| {
+                with_instance::<M>(c, $name, const { allowed::of($name) }, move |i| {
                     let (Some(vrs), Some(x)) = (slice(vr, nvr), slice(value, nvr)) else {
                         return null_array();
                     };
@@ -721,9 +721,12 @@ pub unsafe fn do_step<M: Fmi2Model>(
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        with_instance::<M>(c, "fmi2DoStep", const { allowed::of("fmi2DoStep") }, |i| {
-            i.do_step(current_communication_point, communication_step_size)
-        })
+        with_instance::<M>(
+            c,
+            "fmi2DoStep",
+            const { allowed::of("fmi2DoStep") },
+            move |i| i.do_step(current_communication_point, communication_step_size),
+        )
     }
 }
 
