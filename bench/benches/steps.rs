@@ -143,10 +143,18 @@ fn plant_calls(c: &mut Criterion) {
                 i = 0;
             }
             let t = i as f64 * H;
-            direct
+            // keeping the end's start, as the FMU does
+            let end = direct
                 .plant
-                .step(&mut direct.x, t, H, black_box(&rec.tau[i]))
+                .step_from(
+                    direct.start.as_ref(),
+                    &mut direct.x,
+                    t,
+                    H,
+                    black_box(&rec.tau[i]),
+                )
                 .expect("plant step");
+            direct.start = Some(end);
             i += 1;
         })
     });

@@ -19,7 +19,7 @@ pub use host::{CallError, Fmu, Instance};
 
 use uuv::Vector5;
 use uuv::control::{ControlOutput, Controller, ControllerState, Measurement};
-use uuv::plant::{Plant, PlantConfig, PlantOutputs, PlantState};
+use uuv::plant::{Plant, PlantConfig, PlantOutputs, PlantState, Start};
 use uuv::scenario::PaperReference;
 use uuv::sim::{ClosedLoop, SimConfig};
 
@@ -189,6 +189,8 @@ impl Recorded {
 pub struct DirectPlant {
     pub plant: Plant,
     pub x: PlantState,
+    /// The start at the end of the last step, kept as the plant FMU keeps it.
+    pub start: Option<Start>,
     pub k: u64,
     pub h: f64,
 }
@@ -198,23 +200,29 @@ impl DirectPlant {
         DirectPlant {
             plant: Plant::new(config).expect("plant config"),
             x: PlantState::default(),
+            start: None,
             k: 0,
             h,
         }
     }
 
-    /// One communication step with `tau` held; the outputs at the new time.
+    /// One communication step with `tau` held; the outputs at the new time (what the FMU's
+    /// `do_step` and lazy `update_outputs` run).
     #[inline]
     pub fn step(&mut self, tau: &Vector5) -> PlantOutputs {
         let t = self.k as f64 * self.h;
-        self.plant
-            .step(&mut self.x, t, self.h, tau)
+        let end = self
+            .plant
+            .step_from(self.start.as_ref(), &mut self.x, t, self.h, tau)
             .expect("plant step");
         self.k += 1;
-        // The FMU's own time after fmi2DoStep(t, h) is fl(t + h).
-        self.plant
-            .outputs(t + self.h, &self.x, tau)
-            .expect("plant outputs")
+        // The FMU's own time after fmi2DoStep(t, h) is fl(t + h): the end's time.
+        let out = self
+            .plant
+            .outputs_from(&end, &self.x, tau)
+            .expect("plant outputs");
+        self.start = Some(end);
+        out
     }
 }
 

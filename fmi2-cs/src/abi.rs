@@ -65,22 +65,11 @@ unsafe fn with_instance<M: Fmi2Model>(
         // else accesses during this call.
         let inst = unsafe { &mut *p };
         if !inst.state_allowed(allowed_states) {
-            inst.log_status(
-                ERROR,
-                &format!("{func}: illegal call sequence (state {:?})", inst.machine()),
-            );
-            return ERROR;
+            return illegal_call_sequence(inst, func);
         }
         match f(inst) {
             Ok(s) => s,
-            Err(Failure::Error(m)) => {
-                inst.log_status(ERROR, &format!("{func}: {m}"));
-                ERROR
-            }
-            Err(Failure::Discard(m)) => {
-                inst.log_status(DISCARD, &format!("{func}: {m}"));
-                DISCARD
-            }
+            Err(e) => report_failure(inst, func, e),
         }
     }));
     match r {
@@ -94,6 +83,34 @@ unsafe fn with_instance<M: Fmi2Model>(
                 inst.log_status(FATAL, &format!("{func}: internal error (panic): {msg}"));
             }));
             FATAL
+        }
+    }
+}
+
+// The failure paths are out of line and cold, so the success path of every call stays short
+// (fewer registers to save, no formatting code in the hot function).
+
+#[cold]
+#[inline(never)]
+fn illegal_call_sequence<M: Fmi2Model>(inst: &Instance<M>, func: &str) -> fmi2Status {
+    inst.log_status(
+        ERROR,
+        &format!("{func}: illegal call sequence (state {:?})", inst.machine()),
+    );
+    ERROR
+}
+
+#[cold]
+#[inline(never)]
+fn report_failure<M: Fmi2Model>(inst: &Instance<M>, func: &str, e: Failure) -> fmi2Status {
+    match e {
+        Failure::Error(m) => {
+            inst.log_status(ERROR, &format!("{func}: {m}"));
+            ERROR
+        }
+        Failure::Discard(m) => {
+            inst.log_status(DISCARD, &format!("{func}: {m}"));
+            DISCARD
         }
     }
 }

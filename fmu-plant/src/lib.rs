@@ -7,7 +7,7 @@ use std::sync::LazyLock;
 
 use fmi2_cs::{BooleanVar, Fmi2Model, ModelDescription, RealVar, StepError, Values};
 use serde::{Deserialize, Serialize};
-use uuv::plant::{Plant, PlantConfig, PlantState};
+use uuv::plant::{Plant, PlantConfig, PlantState, Start};
 use uuv::scenario::Disturbance;
 use uuv::vehicle::VehicleParams;
 use uuv::{AXIS_LABELS, Vector5, axis_unit};
@@ -124,6 +124,9 @@ fn set_v5(values: &mut Values, first: u32, x: &Vector5) {
 pub struct PlantFmuState {
     pub plant: Plant,
     pub x: PlantState,
+    /// The plant's start at the end of the last step: the outputs at that point and the next
+    /// step begin with it (a pure function of time and state, so keeping it changes no bit).
+    pub start: Option<Start>,
 }
 
 /// The plant FMU.
@@ -176,14 +179,20 @@ impl Fmi2Model for UuvPlant {
             nu: v5(values, vr::NU_0),
         };
         uuv::vehicle::j_matrix(&x.eta).map_err(|e| format!("eta_0: {e}"))?;
-        Ok(PlantFmuState { plant, x })
+        Ok(PlantFmuState {
+            plant,
+            x,
+            start: None,
+        })
     }
 
     fn update_outputs(state: &PlantFmuState, values: &mut Values, time: f64) -> Result<(), String> {
+        let force = Self::applied_force(values);
         // Borrow the result in place: moving `Result<PlantOutputs>` costs three 200-byte copies.
-        let r = state
-            .plant
-            .outputs(time, &state.x, &Self::applied_force(values));
+        let r = match &state.start {
+            Some(s) if s.is_at(time, &state.x.eta) => state.plant.outputs_from(s, &state.x, &force),
+            _ => state.plant.outputs(time, &state.x, &force),
+        };
         let out = r.as_ref().map_err(|e| e.to_string())?;
         set_v5(values, vr::ETA, &out.eta);
         set_v5(values, vr::NU, &out.nu);
@@ -201,10 +210,18 @@ impl Fmi2Model for UuvPlant {
     ) -> Result<(), StepError> {
         // The state cannot be represented beyond the pitch singularity or with non-finite
         // values: discard the step (the layer keeps the last good state and outputs).
-        state
+        let end = state
             .plant
-            .step(&mut state.x, t, h, &Self::applied_force(values))
-            .map_err(|e| StepError::Discard(format!("step from t = {t} s: {e}")))
+            .step_from(
+                state.start.as_ref(),
+                &mut state.x,
+                t,
+                h,
+                &Self::applied_force(values),
+            )
+            .map_err(|e| StepError::Discard(format!("step from t = {t} s: {e}")))?;
+        state.start = Some(end);
+        Ok(())
     }
 }
 

@@ -49,6 +49,29 @@ pub struct PlantOutputs {
     pub tau_d: Vector5,
 }
 
+/// What every evaluation of the plant at (t, x) computes with libm: sin/cos of the attitude
+/// of `x.eta` and of t/2 (the phase of the disturbance, eq. 29). The outputs at (t, x) and a
+/// step from (t, x) both begin with it: [`Plant::step_from`] returns the one at the step's
+/// end, so a caller that keeps it and hands it to [`Plant::outputs_from`] and to the next
+/// step pays for it once per step instead of twice. The values are exactly those a fresh
+/// evaluation computes, so results do not depend on whether a start was kept.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Start {
+    t: f64,
+    theta: f64,
+    psi: f64,
+    attitude: Attitude,
+    /// sin(t/2), cos(t/2); (0, 1) when the disturbance is off.
+    half: (f64, f64),
+}
+
+impl Start {
+    /// Whether this is the start at time `t` for pose `eta` (exact equality).
+    pub fn is_at(&self, t: f64, eta: &Vector5) -> bool {
+        self.t == t && self.theta == eta[3] && self.psi == eta[4]
+    }
+}
+
 /// The vehicle plus its environment, ready to integrate.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Plant {
@@ -99,6 +122,21 @@ impl Plant {
         }
     }
 
+    /// The [`Start`] at (t, state): the pitch check and three libm calls.
+    pub fn start(&self, t: f64, state: &PlantState) -> Result<Start, ModelError> {
+        Ok(Start {
+            t,
+            theta: state.eta[3],
+            psi: state.eta[4],
+            attitude: Attitude::new(&state.eta)?,
+            half: if self.disturbance.enabled {
+                (0.5 * t).sin_cos()
+            } else {
+                (0.0, 1.0)
+            },
+        })
+    }
+
     /// The outputs at time t with `tau` currently applied (eta_ddot depends on tau).
     pub fn outputs(
         &self,
@@ -106,9 +144,20 @@ impl Plant {
         state: &PlantState,
         tau: &Vector5,
     ) -> Result<PlantOutputs, ModelError> {
-        let att = Attitude::new(&state.eta)?;
-        let tau_d = self.disturbance.at(t);
-        let d = self.derivative_at(&att, state, &(tau + tau_d));
+        self.outputs_from(&self.start(t, state)?, state, tau)
+    }
+
+    /// [`Plant::outputs`] at the start's time, for `state` (whose pose the start must be at).
+    pub fn outputs_from(
+        &self,
+        start: &Start,
+        state: &PlantState,
+        tau: &Vector5,
+    ) -> Result<PlantOutputs, ModelError> {
+        debug_assert!(start.is_at(start.t, &state.eta));
+        let att = &start.attitude;
+        let tau_d = self.disturbance.at_half_angle(start.half);
+        let d = self.derivative_at(att, state, &(tau + tau_d));
         // eta_ddot = J nu_dot + J_dot nu (time derivative of eq. 1).
         let eta_ddot = att.j_mul(&d.nu) + att.j_dot_mul(&d.eta, &state.nu);
         let out = PlantOutputs {
@@ -131,6 +180,43 @@ impl Plant {
         h: f64,
         tau: &Vector5,
     ) -> Result<(), ModelError> {
+        let x = self.integrate(&self.start(t, state)?, state, h, tau)?;
+        // Reject a step that ends on the singularity, so the next evaluation cannot fail.
+        check_attitude(&x.eta)?;
+        *state = x;
+        Ok(())
+    }
+
+    /// [`Plant::step`] from `start` (used when it is the start at (t, state), computed
+    /// otherwise); returns the start at the end, (t + h, new state), for the outputs there
+    /// and the next step. On error `state` is unchanged.
+    pub fn step_from(
+        &self,
+        start: Option<&Start>,
+        state: &mut PlantState,
+        t: f64,
+        h: f64,
+        tau: &Vector5,
+    ) -> Result<Start, ModelError> {
+        let first = match start {
+            Some(s) if s.is_at(t, &state.eta) => *s,
+            _ => self.start(t, state)?,
+        };
+        let x = self.integrate(&first, state, h, tau)?;
+        // The end's start is the pitch check of [`Plant::step`].
+        let end = self.start(t + h, &x)?;
+        *state = x;
+        Ok(end)
+    }
+
+    /// The state after h from `start` (at time t and `state`) in ceil(h / max_step) sub-steps.
+    fn integrate(
+        &self,
+        start: &Start,
+        state: &PlantState,
+        h: f64,
+        tau: &Vector5,
+    ) -> Result<PlantState, ModelError> {
         let n = (h / self.max_step).ceil().max(1.0);
         // Bound the work of one call: a tiny max_step or a huge h must not hang the host.
         if n.is_nan() || n > MAX_SUBSTEPS as f64 {
@@ -141,16 +227,14 @@ impl Plant {
         }
         let n = n as u64;
         let dt = h / n as f64;
-        let mut x = *state;
-        for i in 0..n {
-            x = self.rk4(t + i as f64 * dt, dt, &x, tau)?;
+        let mut x = self.rk4(start, dt, state, tau)?;
+        for i in 1..n {
+            let ti = start.t + i as f64 * dt;
+            x = self.rk4(&self.start(ti, &x)?, dt, &x, tau)?;
         }
         check_finite(&x.eta, "eta")?;
         check_finite(&x.nu, "nu")?;
-        // Reject a step that ends on the singularity, so the next evaluation cannot fail.
-        check_attitude(&x.eta)?;
-        *state = x;
-        Ok(())
+        Ok(x)
     }
 
     /// One classical fourth-order Runge-Kutta step. k2 and k3 share the stage time t + dt/2,
@@ -159,14 +243,14 @@ impl Plant {
     /// angle addition (`Attitude::moved`), so a sub-step makes 3 libm calls instead of 11.
     fn rk4(
         &self,
-        t: f64,
+        start: &Start,
         dt: f64,
         x: &PlantState,
         tau: &Vector5,
     ) -> Result<PlantState, ModelError> {
-        let [d0, d_mid, d_end] = self.disturbance.at_rk4_stages(t, dt);
+        let [d0, d_mid, d_end] = self.disturbance.at_rk4_stages(start.half, start.t, dt);
         let tau_mid = tau + d_mid;
-        let att1 = Attitude::new(&x.eta)?;
+        let att1 = start.attitude;
         let k1 = self.derivative_at(&att1, x, &(tau + d0));
         // x + c k, and its attitude moved from the first stage's by c k_theta, c k_psi
         let stage = |k: &PlantState, c: f64| -> Result<(PlantState, Attitude), ModelError> {
@@ -288,7 +372,7 @@ mod tests {
             };
             for dt in [1e-4, 1e-3, 1e-2, 0.1] {
                 let t = 0.5 * a;
-                let fast = p.rk4(t, dt, &x, &tau).unwrap();
+                let fast = p.rk4(&p.start(t, &x).unwrap(), dt, &x, &tau).unwrap();
                 let slow = rk4_textbook(&p, t, dt, &x, &tau);
                 let scale = 1.0 + x.eta.abs().max() + x.nu.abs().max();
                 let d = (fast.eta - slow.eta)
@@ -300,6 +384,44 @@ mod tests {
             }
         }
         println!("max relative |rk4 - textbook rk4| {worst:e}");
+    }
+
+    #[test]
+    fn a_kept_start_changes_no_bit() {
+        // Steps and outputs from kept starts equal fresh ones bit for bit, with the
+        // disturbance on and off and with several sub-steps; a start for another time or
+        // pose is not used.
+        for (enabled, max_step) in [(true, 1e-3), (false, 1e-3), (true, 2.5e-4)] {
+            let config = PlantConfig {
+                disturbance: Disturbance {
+                    enabled,
+                    scale: 0.1,
+                },
+                max_step,
+                ..Default::default()
+            };
+            let p = Plant::new(&config).unwrap();
+            let (mut fresh, mut kept) = (PlantState::default(), PlantState::default());
+            let mut start = p.start(0.0, &kept).unwrap();
+            for k in 0..3000 {
+                let (t, h) = (k as f64 * 1e-3, 1e-3);
+                let tau = Vector5::new(5.0 * (0.01 * k as f64).sin(), 1.0, -2.0, 0.2, -0.1);
+                let a = p.outputs(t, &fresh, &tau).unwrap();
+                let b = p
+                    .outputs_from(&p.start(t, &kept).unwrap(), &kept, &tau)
+                    .unwrap();
+                assert_eq!(a, b);
+                if start.is_at(t, &kept.eta) {
+                    assert_eq!(p.outputs_from(&start, &kept, &tau).unwrap(), a);
+                }
+                p.step(&mut fresh, t, h, &tau).unwrap();
+                start = p.step_from(Some(&start), &mut kept, t, h, &tau).unwrap();
+                assert_eq!(fresh, kept, "k = {k}");
+                assert_eq!(start, p.start(t + h, &kept).unwrap());
+            }
+            let other = p.start(1.0, &kept).unwrap();
+            assert!(!other.is_at(2.0, &kept.eta));
+        }
     }
 
     #[test]

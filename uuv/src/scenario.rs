@@ -43,28 +43,36 @@ impl Disturbance {
         if !self.enabled {
             return Vector5::zeros();
         }
-        self.at_half_angle((0.5 * t).sin_cos())
+        self.eq_29((0.5 * t).sin_cos())
     }
 
-    /// [`Disturbance::at`] at the three RK4 stage times t, t + dt/2 and t + dt. The later two
-    /// half angles follow from the first by angle addition (`trig::advance_small`; libm when
-    /// dt/2 exceeds `trig::SMALL_ANGLE`), so a plant sub-step costs one libm call here.
-    pub fn at_rk4_stages(&self, t: f64, dt: f64) -> [Vector5; 3] {
+    /// [`Disturbance::at`] at the time t whose (sin t/2, cos t/2) is `half`.
+    pub fn at_half_angle(&self, half: (f64, f64)) -> Vector5 {
+        if !self.enabled {
+            return Vector5::zeros();
+        }
+        self.eq_29(half)
+    }
+
+    /// [`Disturbance::at`] at the three RK4 stage times t, t + dt/2 and t + dt, from
+    /// `half` = sin/cos(t/2). The later two half angles follow from it by angle addition
+    /// (`trig::advance_small`; libm when dt/2 exceeds `trig::SMALL_ANGLE`), so a plant
+    /// sub-step needs no libm call here.
+    pub fn at_rk4_stages(&self, half: (f64, f64), t: f64, dt: f64) -> [Vector5; 3] {
         if !self.enabled {
             return [Vector5::zeros(); 3];
         }
-        let half = (0.5 * t).sin_cos();
         let later =
             |d: f64, t1: f64| trig::advance_small(half, d).unwrap_or_else(|| (0.5 * t1).sin_cos());
         [
-            self.at_half_angle(half),
-            self.at_half_angle(later(0.25 * dt, t + 0.5 * dt)),
-            self.at_half_angle(later(0.5 * dt, t + dt)),
+            self.eq_29(half),
+            self.eq_29(later(0.25 * dt, t + 0.5 * dt)),
+            self.eq_29(later(0.5 * dt, t + dt)),
         ]
     }
 
     /// Eq. 29 from (sin t/2, cos t/2).
-    fn at_half_angle(&self, (s_half, c_half): (f64, f64)) -> Vector5 {
+    fn eq_29(&self, (s_half, c_half): (f64, f64)) -> Vector5 {
         let (s1, c1) = trig::double_angle((s_half, c_half));
         let (s2, c2) = trig::double_angle((s1, c1));
         let (s4, c4) = trig::double_angle((s2, c2));
@@ -195,7 +203,7 @@ mod tests {
         for dt in [1e-6, 1e-3, 0.01, 0.05, 0.2] {
             for k in 0..20_000 {
                 let t = 0.05 * k as f64;
-                let [a, b, c] = d.at_rk4_stages(t, dt);
+                let [a, b, c] = d.at_rk4_stages((0.5 * t).sin_cos(), t, dt);
                 assert_eq!(a, d.at(t));
                 // angle addition of the exact t/2 + dt/4 against libm of the rounded
                 // t + dt/2: differ by that rounding (an ulp of t) times |d tau_d/dt| <= 24
@@ -212,7 +220,10 @@ mod tests {
             enabled: false,
             scale: 1.0,
         };
-        assert_eq!(off.at_rk4_stages(3.0, 1e-3), [Vector5::zeros(); 3]);
+        assert_eq!(
+            off.at_rk4_stages((0.0, 1.0), 3.0, 1e-3),
+            [Vector5::zeros(); 3]
+        );
         println!("max |stage - at(stage time)| {worst:e}");
     }
 

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use crate::Vector5;
 use crate::control::{ControlOutput, Controller, ControllerState, Ftdsmc, Measurement, Pd};
 use crate::error::ModelError;
-use crate::plant::{Plant, PlantConfig, PlantOutputs, PlantState};
+use crate::plant::{Plant, PlantConfig, PlantOutputs, PlantState, Start};
 use crate::scenario::PaperReference;
 
 /// Settling threshold of the metrics [m or rad].
@@ -77,6 +77,9 @@ pub struct ClosedLoop {
     /// An FMU slave evaluates its outputs at this time, which can differ from k h by an
     /// ulp; mirroring it keeps this loop bit-identical to the FMUs under any master.
     pub t_state: f64,
+    /// The plant's [`Start`] at the end of the last step (what its outputs and next step
+    /// begin with), as the plant FMU keeps it.
+    plant_start: Option<Start>,
 }
 
 impl ClosedLoop {
@@ -88,6 +91,7 @@ impl ClosedLoop {
             tau_applied: Vector5::zeros(),
             k: 0,
             t_state: 0.0,
+            plant_start: None,
             config,
         })
     }
@@ -101,9 +105,11 @@ impl ClosedLoop {
     /// evaluated at the slaves' own time `t_state` as an FMU does.
     pub fn sample(&self) -> Result<Sample, ModelError> {
         let t = self.t_state;
-        let plant = self
-            .plant
-            .outputs(t, &self.plant_state, &self.tau_applied)?;
+        let x = &self.plant_state;
+        let plant = match &self.plant_start {
+            Some(s) if s.is_at(t, &x.eta) => self.plant.outputs_from(s, x, &self.tau_applied)?,
+            _ => self.plant.outputs(t, x, &self.tau_applied)?,
+        };
         let meas = Measurement {
             eta: plant.eta,
             eta_dot: plant.eta_dot,
@@ -124,8 +130,14 @@ impl ClosedLoop {
         // The step runs from the master's t_k, like fmi2DoStep(t_k, h).
         let (t, h) = (self.time(), self.config.h);
         self.tau_applied = sample.control.tau;
-        self.plant
-            .step(&mut self.plant_state, t, h, &self.tau_applied)?;
+        let end = self.plant.step_from(
+            self.plant_start.as_ref(),
+            &mut self.plant_state,
+            t,
+            h,
+            &self.tau_applied,
+        )?;
+        self.plant_start = Some(end);
         let p = &sample.plant;
         let meas = Measurement {
             eta: p.eta,

@@ -266,7 +266,7 @@ pub fn check_attitude(eta: &Vector5) -> Result<(), ModelError> {
 /// sin and cos of pitch and yaw, evaluated once and shared by every attitude-dependent term
 /// of one evaluation: J, J^-1 and J_dot (eq. 1) and g' (eq. 2). Construction is the pitch
 /// check: |theta| >= pi/2, cos(theta) < [`COS_THETA_MIN`] or a non-finite theta is an error.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Attitude {
     /// sin(theta), cos(theta).
     pub sth: f64,
