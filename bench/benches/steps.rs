@@ -215,9 +215,96 @@ fn plant_calls(c: &mut Criterion) {
     g.finish();
 }
 
+/// The FTDSMC controller step taken apart like the plant's (`plant_calls`).
+fn controller_calls(c: &mut Criterion) {
+    let fmus = fmus();
+    let rec = Recorded::paper(Mode::Ftdsmc, REPLAY);
+    let mut g = c.benchmark_group("controller_calls_ftdsmc");
+    let direct = DirectController::new(Mode::Ftdsmc, H);
+    let mut i = 0usize;
+    g.bench_function("direct_output_only", |b| {
+        b.iter(|| {
+            i = (i + 1) % REPLAY;
+            let r = direct.reference.sample(0.0);
+            black_box(
+                direct
+                    .controller
+                    .output(&direct.state, black_box(&rec.meas[i]), &r),
+            )
+        })
+    });
+    let mut fmu = FmuController::new(&fmus.controller, Mode::Ftdsmc, H).unwrap();
+    let mut i = 0usize;
+    g.bench_function("fmu_set_inputs_and_get_outputs", |b| {
+        b.iter(|| {
+            i = (i + 1) % REPLAY;
+            let m = black_box(&rec.meas[i]);
+            fmu.input[0..5].copy_from_slice(m.eta.as_slice());
+            fmu.input[5..10].copy_from_slice(m.eta_dot.as_slice());
+            fmu.input[10..15].copy_from_slice(m.eta_ddot.as_slice());
+            fmu.inst
+                .set_real(&uuv_bench::CONTROLLER_IN, &fmu.input)
+                .unwrap();
+            fmu.inst
+                .get_real(&uuv_bench::CONTROLLER_OUT, &mut fmu.out)
+                .unwrap();
+            black_box(fmu.out[0])
+        })
+    });
+    g.bench_function("fmu_set_inputs_only", |b| {
+        b.iter(|| {
+            fmu.inst
+                .set_real(&uuv_bench::CONTROLLER_IN, black_box(&fmu.input))
+                .unwrap();
+        })
+    });
+    g.bench_function("fmu_get_outputs_clean", |b| {
+        b.iter(|| {
+            fmu.inst
+                .get_real(&uuv_bench::CONTROLLER_OUT, &mut fmu.out)
+                .unwrap();
+            black_box(fmu.out[0])
+        })
+    });
+    g.finish();
+}
+
+/// The plant step with the 20 outputs requested in an order that is not one run of
+/// consecutive value references (eta, nu, eta_dot, eta_ddot), so `fmi2GetReal` takes the
+/// per-value path instead of the run fast path.
+fn plant_step_scattered_vrs(c: &mut Criterion) {
+    let fmus = fmus();
+    let rec = Recorded::paper(Mode::Ftdsmc, REPLAY);
+    let mut g = c.benchmark_group("plant_step_1ms_scattered_vrs");
+    let scattered: Vec<u32> = [0usize, 3, 1, 2]
+        .iter()
+        .flat_map(|&b| uuv_bench::PLANT_OUT[5 * b..5 * b + 5].to_vec())
+        .collect();
+    let mut fmu = FmuPlant::new(&fmus.plant, H, None).unwrap();
+    let mut i = 0usize;
+    g.bench_function("fmu_c_abi", |b| {
+        b.iter(|| {
+            if i == REPLAY {
+                fmu = FmuPlant::new(&fmus.plant, H, None).unwrap();
+                i = 0;
+            }
+            let t = i as f64 * H;
+            fmu.inst
+                .set_real(&uuv_bench::PLANT_TAU, black_box(rec.tau[i].as_slice()))
+                .unwrap();
+            fmu.inst.do_step(t, H).unwrap();
+            fmu.inst.get_real(&scattered, &mut fmu.out).unwrap();
+            i += 1;
+            black_box(fmu.out[0])
+        })
+    });
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     config = common::config();
-    targets = plant_step, controller_step, plant_substeps, plant_calls
+    targets = plant_step, controller_step, plant_substeps, plant_calls, controller_calls,
+        plant_step_scattered_vrs
 }
 criterion_main!(benches);
