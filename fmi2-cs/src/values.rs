@@ -41,6 +41,20 @@ impl Values {
         let i = first_vr as usize;
         self.reals[i..i + N].copy_from_slice(x);
     }
+    /// Set the Real variables `first_vr .. first_vr + x.len()` from `x`, one 8-byte load per
+    /// value. For results the model has just computed: the compiler would otherwise copy
+    /// with 16- or 32-byte loads, and a load spanning several of the stores that wrote the
+    /// values cannot be forwarded from them (a store-forwarding stall per load, ~50 ns per
+    /// plant step measured; BENCHMARKS.md).
+    #[inline]
+    pub fn set_reals_from(&mut self, first_vr: u32, x: &[f64]) {
+        let i = first_vr as usize;
+        for (d, s) in self.reals[i..i + x.len()].iter_mut().zip(x) {
+            // SAFETY: `s` is a reference, so the pointer is valid, aligned and initialized;
+            // the volatile read only keeps the load at 8 bytes (it cannot be widened).
+            *d = unsafe { std::ptr::read_volatile(s) };
+        }
+    }
     /// Value of Integer variable `vr`.
     #[inline]
     pub fn integer(&self, vr: u32) -> i32 {
@@ -129,6 +143,10 @@ mod tests {
         assert_eq!(v.real(0), 0.0);
         v.set_real(4, 9.0);
         assert_eq!(v.reals::<2>(3), [3.0, 9.0]);
+        v.set_reals_from(2, &[-1.5, f64::MIN_POSITIVE, 7.0]);
+        assert_eq!(v.reals::<5>(0), [0.0, 1.0, -1.5, f64::MIN_POSITIVE, 7.0]);
+        v.set_reals_from(0, &[]);
+        assert_eq!(v.real(0), 0.0);
         v.set_integers::<2>(1, &[7, 8]);
         assert_eq!(v.integers::<3>(0), [0, 7, 8]);
         v.set_integer(0, -1);

@@ -116,7 +116,7 @@ fn v5(values: &Values, first: u32) -> Vector5 {
 }
 
 fn set_v5(values: &mut Values, first: u32, x: &Vector5) {
-    values.set_reals::<5>(first, &(*x).into());
+    values.set_reals_from(first, x.as_slice());
 }
 
 /// The model state the FMU carries between steps.

@@ -1,0 +1,179 @@
+//! Library vs C ABI in wall time, measured in pairs so that the machine's speed drifting
+//! between measurements (a shared VM: ±5 % from one minute to the next) cancels out of the
+//! ratio: the two variants of the same work alternate in short blocks (which one goes first
+//! alternates too), and the ratio is taken block pair by block pair.
+//!
+//! ```text
+//! cargo build --release -p fmu-plant -p fmu-controller -p uuv-bench --bins
+//! UUV_FMU_LIB_DIR=$PWD/target/release target/release/paired [PAIRS]   # default 200
+//! ```
+//!
+//! Prints a markdown table: per 1 ms step (blocks of 5,000 steps replaying the paper's loop)
+//! and per 100 s closed-loop run, the median time of each variant, and the median and the
+//! 10th-90th percentile range of the per-pair ratio.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use uuv::plant::PlantConfig;
+use uuv_bench::{
+    DirectController, DirectPlant, FmuClosedLoop, FmuController, FmuPlant, Fmus, H, Mode, Recorded,
+    direct_closed_loop,
+};
+
+const BLOCK: usize = 5_000;
+const REPLAY: usize = 100_000;
+
+fn seconds(f: impl FnOnce()) -> f64 {
+    let t0 = Instant::now();
+    f();
+    t0.elapsed().as_secs_f64()
+}
+
+fn percentile(sorted: &[f64], p: f64) -> f64 {
+    sorted[((sorted.len() - 1) as f64 * p).round() as usize]
+}
+
+/// Times `pairs` pairs of (a, b); each closure runs one block and gets the block index.
+/// Returns (median a, median b, ratio b/a: median, p10, p90).
+fn paired(
+    pairs: usize,
+    mut a: impl FnMut(usize),
+    mut b: impl FnMut(usize),
+) -> (f64, f64, f64, f64, f64) {
+    let (mut ta, mut tb, mut r) = (Vec::new(), Vec::new(), Vec::new());
+    // one unrecorded pair to warm caches and branch predictors
+    a(0);
+    b(0);
+    for p in 1..=pairs {
+        let (x, y) = if p % 2 == 0 {
+            let x = seconds(|| a(p));
+            (x, seconds(|| b(p)))
+        } else {
+            let y = seconds(|| b(p));
+            (seconds(|| a(p)), y)
+        };
+        ta.push(x);
+        tb.push(y);
+        r.push(y / x);
+    }
+    for v in [&mut ta, &mut tb, &mut r] {
+        v.sort_by(f64::total_cmp);
+    }
+    (
+        percentile(&ta, 0.5),
+        percentile(&tb, 0.5),
+        percentile(&r, 0.5),
+        percentile(&r, 0.1),
+        percentile(&r, 0.9),
+    )
+}
+
+fn row(what: &str, unit: &str, scale: f64, (a, b, r, lo, hi): (f64, f64, f64, f64, f64)) {
+    println!(
+        "| {what} | {:.1} {unit} | {:.1} {unit} | **{r:.3}** [{lo:.3}, {hi:.3}] |",
+        a * scale,
+        b * scale
+    );
+}
+
+fn main() {
+    let pairs: usize = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(200);
+    let fmus = Fmus::load().unwrap_or_else(|e| panic!("{e}"));
+    println!(
+        "| work | direct (library) | C ABI (.so) | C ABI / direct, per pair: median [p10, p90] |"
+    );
+    println!("|---|---|---|---|");
+    let per_step = 1e9 / BLOCK as f64;
+
+    // The plant: both sides replay the same recorded tau and restart together every REPLAY
+    // steps, so they integrate the same trajectory.
+    let rec = Recorded::paper(Mode::Ftdsmc, REPLAY);
+    let blocks = |p: usize| (p * BLOCK) % REPLAY..(p * BLOCK) % REPLAY + BLOCK;
+    let mut direct = DirectPlant::new(&PlantConfig::default(), H);
+    let mut fmu = FmuPlant::new(&fmus.plant, H, None).unwrap();
+    let res = paired(
+        pairs,
+        |p| {
+            let r = blocks(p);
+            if r.start == 0 {
+                direct = DirectPlant::new(&PlantConfig::default(), H);
+            }
+            for k in r {
+                black_box(direct.step(&rec.tau[k]));
+            }
+        },
+        |p| {
+            let r = blocks(p);
+            if r.start == 0 {
+                fmu = FmuPlant::new(&fmus.plant, H, None).unwrap();
+            }
+            for k in r {
+                black_box(fmu.step(&rec.tau[k])[0]);
+            }
+        },
+    );
+    row("plant step (1 ms, 1 RK4 sub-step)", "ns", per_step, res);
+
+    for mode in [Mode::Ftdsmc, Mode::Pd] {
+        let rec = Recorded::paper(mode, REPLAY);
+        let mut direct = DirectController::new(mode, H);
+        let mut fmu = FmuController::new(&fmus.controller, mode, H).unwrap();
+        let res = paired(
+            pairs,
+            |p| {
+                let r = blocks(p);
+                if r.start == 0 {
+                    direct = DirectController::new(mode, H);
+                }
+                for k in r {
+                    black_box(direct.step(&rec.meas[k]));
+                }
+            },
+            |p| {
+                let r = blocks(p);
+                if r.start == 0 {
+                    fmu = FmuController::new(&fmus.controller, mode, H).unwrap();
+                }
+                for k in r {
+                    black_box(fmu.step(&rec.meas[k])[0]);
+                }
+            },
+        );
+        row(
+            &format!("controller step, {}", mode.name()),
+            "ns",
+            per_step,
+            res,
+        );
+    }
+
+    // Whole runs of the paper's 100 s loop (instantiate ... free on the C-ABI side).
+    for mode in [Mode::Ftdsmc, Mode::Pd] {
+        let res = paired(
+            (pairs / 20).max(5),
+            |_| {
+                black_box(direct_closed_loop(mode, 100_000));
+            },
+            |_| {
+                let mut lp = FmuClosedLoop::new(&fmus, mode, 100.0).unwrap();
+                black_box(lp.run(100_000).unwrap());
+            },
+        );
+        row(
+            &format!("closed loop 100 s, {}", mode.name()),
+            "ms",
+            1e3,
+            res,
+        );
+        println!(
+            "|   real-time factor, {} | {:.0}x | {:.0}x | |",
+            mode.name(),
+            100.0 / res.0,
+            100.0 / res.1
+        );
+    }
+}
