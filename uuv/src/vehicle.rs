@@ -115,6 +115,9 @@ pub struct Vehicle {
     pub params: VehicleParams,
     /// diag(M') = [m11, m22, m33, m55, m66] (rigid body plus added mass, eq. 2).
     m_diag: Vector5,
+    /// diag(M'^-1): the hot paths multiply by it instead of dividing by `m_diag` (a division
+    /// costs several multiplications' latency; the result differs by at most an ulp).
+    m_inv: Vector5,
 }
 
 impl Vehicle {
@@ -128,7 +131,11 @@ impl Vehicle {
             p.iy + p.added_mass[3],
             p.iz + p.added_mass[4],
         );
-        Ok(Vehicle { params, m_diag })
+        Ok(Vehicle {
+            params,
+            m_diag,
+            m_inv: m_diag.map(|m| 1.0 / m),
+        })
     }
 
     /// diag(M').
@@ -201,7 +208,7 @@ impl Vehicle {
 
     fn nu_dot_with(&self, restoring: &Vector5, nu: &Vector5, tau_total: &Vector5) -> Vector5 {
         let rhs = tau_total - self.coriolis(nu) - self.damping(nu) - restoring;
-        rhs.component_div(&self.m_diag)
+        rhs.component_mul(&self.m_inv)
     }
 
     /// Kinetic energy 1/2 nu^T M' nu.
@@ -225,7 +232,7 @@ impl Vehicle {
     pub fn earth_frame_f(&self, att: &Attitude, nu: &Vector5) -> Result<Vector5, ModelError> {
         let eta_dot = att.j_mul(nu);
         let body = -(self.coriolis(nu) + self.damping(nu) + self.restoring_at(att));
-        let f = att.j_mul(&body.component_div(&self.m_diag)) + att.j_dot_mul(&eta_dot, nu);
+        let f = att.j_mul(&body.component_mul(&self.m_inv)) + att.j_dot_mul(&eta_dot, nu);
         check_finite(&f, "F(eta, nu)")?;
         Ok(f)
     }

@@ -166,17 +166,19 @@ impl Ftdsmc {
         let g = &self.gains;
         // Eq. 10-11: tracking error and virtual control law.
         let e1 = meas.eta - reference.eta_d;
-        let sigma = -g.k1.component_mul(&e1.map(|x| tanh(x / g.mu))) + reference.eta_d_dot;
+        // One division each, then multiplications (the law runs every sample).
+        let (inv_mu, inv_varsigma) = (1.0 / g.mu, 1.0 / g.varsigma);
+        let sigma = -g.k1.component_mul(&e1.map(|x| tanh(x * inv_mu))) + reference.eta_d_dot;
         // Eq. 12: sigma_b(0) = sigma(0).
         let sigma_b = if st.started { st.sigma_b } else { sigma };
         let e2 = meas.eta_dot - sigma_b;
         let eps = sigma_b - sigma;
-        let eps_over_varsigma = eps / g.varsigma;
+        let eps_over_varsigma = eps * inv_varsigma;
         // Eq. 15.
         let rho1 = e2;
         let rho2 = match self.rho2_source {
             Rho2Source::BackwardDifference if st.started && st.h_prev > 0.0 => {
-                (e2 - st.e2_prev) / st.h_prev
+                (e2 - st.e2_prev) * (1.0 / st.h_prev)
             }
             Rho2Source::BackwardDifference => Vector5::zeros(),
             // e2_dot = eta_ddot - sigma_b_dot = eta_ddot + eps / varsigma (eq. 12).
