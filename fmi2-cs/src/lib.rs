@@ -94,7 +94,12 @@
 //! * **Lazy outputs**: a set of an input/parameter, a step or a state restore marks the
 //!   outputs dirty; the next get of an output recomputes them once (in initialization mode
 //!   through `initialize` into a scratch state that is not committed). Gets of inputs and
-//!   parameters return the stored value.
+//!   parameters return the stored value. A get never hands out NaN/inf: a non-finite value
+//!   among those requested is fmi2Error naming the output.
+//! * **Fast paths**: a `fmi2SetReal` / `fmi2GetReal` whose value references form one run
+//!   of consecutive vrs (hosts pass vectors in order) is checked branch-free over slices of
+//!   precomputed tables and copied as a slice; any other list is checked value by value.
+//!   Both give the same results and the same errors.
 //! * **Steps are transactional**: a failed step leaves the model state as it was before
 //!   it (the layer steps the state in place after backing it up, and restores the backup on
 //!   failure; a model whose `do_step` is itself transactional can declare
