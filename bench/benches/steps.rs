@@ -10,9 +10,12 @@ mod common;
 
 use std::hint::black_box;
 
-use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use criterion::measurement::WallTime;
+use criterion::{BenchmarkGroup, BenchmarkId, Criterion, criterion_group, criterion_main};
 use uuv::plant::PlantConfig;
-use uuv_bench::{DirectController, DirectPlant, FmuController, FmuPlant, Fmus, H, Mode, Recorded};
+use uuv_bench::{
+    DirectController, DirectPlant, FmuController, FmuPlant, Fmus, H, Instance, Mode, Recorded,
+};
 
 const REPLAY: usize = 100_000;
 
@@ -196,23 +199,34 @@ fn plant_calls(c: &mut Criterion) {
             black_box(fmu.out[0])
         })
     });
-    g.bench_function("fmu_set_tau_only", |b| {
-        b.iter(|| {
-            i = (i + 1) % REPLAY;
-            fmu.inst
-                .set_real(&uuv_bench::PLANT_TAU, black_box(rec.tau[i].as_slice()))
-                .unwrap();
-        })
+    let tau: Vec<f64> = rec.tau[1].iter().copied().collect();
+    set_only_and_clean_get(
+        &mut g,
+        &mut fmu.inst,
+        ("fmu_set_tau_only", &uuv_bench::PLANT_TAU, &tau),
+        &uuv_bench::PLANT_OUT,
+    );
+    g.finish();
+}
+
+/// `fmi2SetReal` alone (`set` = bench name, vrs, values), then `fmi2GetReal` of `get` on
+/// outputs that are already computed ("fmu_get_outputs_clean").
+fn set_only_and_clean_get(
+    g: &mut BenchmarkGroup<'_, WallTime>,
+    inst: &mut Instance<'_>,
+    (name, vrs, x): (&str, &[u32], &[f64]),
+    get: &[u32],
+) {
+    g.bench_function(name, |b| {
+        b.iter(|| inst.set_real(vrs, black_box(x)).unwrap())
     });
+    let mut out = vec![0.0; get.len()];
     g.bench_function("fmu_get_outputs_clean", |b| {
         b.iter(|| {
-            fmu.inst
-                .get_real(&uuv_bench::PLANT_OUT, &mut fmu.out)
-                .unwrap();
-            black_box(fmu.out[0])
+            inst.get_real(get, &mut out).unwrap();
+            black_box(out[0])
         })
     });
-    g.finish();
 }
 
 /// The FTDSMC controller step taken apart like the plant's (`plant_calls`).
@@ -251,21 +265,13 @@ fn controller_calls(c: &mut Criterion) {
             black_box(fmu.out[0])
         })
     });
-    g.bench_function("fmu_set_inputs_only", |b| {
-        b.iter(|| {
-            fmu.inst
-                .set_real(&uuv_bench::CONTROLLER_IN, black_box(&fmu.input))
-                .unwrap();
-        })
-    });
-    g.bench_function("fmu_get_outputs_clean", |b| {
-        b.iter(|| {
-            fmu.inst
-                .get_real(&uuv_bench::CONTROLLER_OUT, &mut fmu.out)
-                .unwrap();
-            black_box(fmu.out[0])
-        })
-    });
+    let input = fmu.input;
+    set_only_and_clean_get(
+        &mut g,
+        &mut fmu.inst,
+        ("fmu_set_inputs_only", &uuv_bench::CONTROLLER_IN, &input),
+        &uuv_bench::CONTROLLER_OUT,
+    );
     g.finish();
 }
 

@@ -69,6 +69,35 @@ fn paired(
     )
 }
 
+/// [`paired`] over blocks of `BLOCK` steps replaying recorded inputs: each side is built by
+/// its first closure and stepped with step index k by its second; both start over together
+/// every `REPLAY` steps, so they follow the same trajectory.
+fn paired_steps<A, B>(
+    pairs: usize,
+    (new_a, step_a): (impl Fn() -> A, impl Fn(&mut A, usize)),
+    (new_b, step_b): (impl Fn() -> B, impl Fn(&mut B, usize)),
+) -> (f64, f64, f64, f64, f64) {
+    let blocks = |p: usize| (p * BLOCK) % REPLAY..(p * BLOCK) % REPLAY + BLOCK;
+    let (mut a, mut b) = (new_a(), new_b());
+    paired(
+        pairs,
+        |p| {
+            let r = blocks(p);
+            if r.start == 0 {
+                a = new_a();
+            }
+            r.for_each(|k| step_a(&mut a, k));
+        },
+        |p| {
+            let r = blocks(p);
+            if r.start == 0 {
+                b = new_b();
+            }
+            r.for_each(|k| step_b(&mut b, k));
+        },
+    )
+}
+
 fn row(what: &str, unit: &str, scale: f64, (a, b, r, lo, hi): (f64, f64, f64, f64, f64)) {
     println!(
         "| {what} | {:.1} {unit} | {:.1} {unit} | **{r:.3}** [{lo:.3}, {hi:.3}] |",
@@ -92,56 +121,40 @@ fn main() {
     // The plant: both sides replay the same recorded tau and restart together every REPLAY
     // steps, so they integrate the same trajectory.
     let rec = Recorded::paper(Mode::Ftdsmc, REPLAY);
-    let blocks = |p: usize| (p * BLOCK) % REPLAY..(p * BLOCK) % REPLAY + BLOCK;
-    let mut direct = DirectPlant::new(&PlantConfig::default(), H);
-    let mut fmu = FmuPlant::new(&fmus.plant, H, None).unwrap();
-    let res = paired(
+    let plant = PlantConfig::default();
+    let res = paired_steps(
         pairs,
-        |p| {
-            let r = blocks(p);
-            if r.start == 0 {
-                direct = DirectPlant::new(&PlantConfig::default(), H);
-            }
-            for k in r {
-                black_box(direct.step(&rec.tau[k]));
-            }
-        },
-        |p| {
-            let r = blocks(p);
-            if r.start == 0 {
-                fmu = FmuPlant::new(&fmus.plant, H, None).unwrap();
-            }
-            for k in r {
-                black_box(fmu.step(&rec.tau[k])[0]);
-            }
-        },
+        (
+            || DirectPlant::new(&plant, H),
+            |d: &mut DirectPlant, k| {
+                black_box(d.step(&rec.tau[k]));
+            },
+        ),
+        (
+            || FmuPlant::new(&fmus.plant, H, None).unwrap(),
+            |f: &mut FmuPlant, k| {
+                black_box(f.step(&rec.tau[k])[0]);
+            },
+        ),
     );
     row("plant step (1 ms, 1 RK4 sub-step)", "ns", per_step, res);
 
     for mode in [Mode::Ftdsmc, Mode::Pd] {
         let rec = Recorded::paper(mode, REPLAY);
-        let mut direct = DirectController::new(mode, H);
-        let mut fmu = FmuController::new(&fmus.controller, mode, H).unwrap();
-        let res = paired(
+        let res = paired_steps(
             pairs,
-            |p| {
-                let r = blocks(p);
-                if r.start == 0 {
-                    direct = DirectController::new(mode, H);
-                }
-                for k in r {
-                    black_box(direct.step(&rec.meas[k]));
-                }
-            },
-            |p| {
-                let r = blocks(p);
-                if r.start == 0 {
-                    fmu = FmuController::new(&fmus.controller, mode, H).unwrap();
-                }
-                for k in r {
-                    black_box(fmu.step(&rec.meas[k])[0]);
-                }
-            },
+            (
+                || DirectController::new(mode, H),
+                |d: &mut DirectController, k| {
+                    black_box(d.step(&rec.meas[k]));
+                },
+            ),
+            (
+                || FmuController::new(&fmus.controller, mode, H).unwrap(),
+                |f: &mut FmuController, k| {
+                    black_box(f.step(&rec.meas[k])[0]);
+                },
+            ),
         );
         row(
             &format!("controller step, {}", mode.name()),
