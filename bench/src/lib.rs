@@ -219,7 +219,7 @@ impl DirectPlant {
         // The FMU's own time after fmi2DoStep(t, h) is fl(t + h): the end's time.
         let out = self
             .plant
-            .outputs_from(&end, &self.x, tau)
+            .outputs_from(Some(&end), t + self.h, &self.x, tau)
             .expect("plant outputs");
         self.start = Some(end);
         out

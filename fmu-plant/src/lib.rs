@@ -189,10 +189,9 @@ impl Fmi2Model for UuvPlant {
     fn update_outputs(state: &PlantFmuState, values: &mut Values, time: f64) -> Result<(), String> {
         let force = Self::applied_force(values);
         // Borrow the result in place: moving `Result<PlantOutputs>` costs three 200-byte copies.
-        let r = match &state.start {
-            Some(s) if s.is_at(time, &state.x.eta) => state.plant.outputs_from(s, &state.x, &force),
-            _ => state.plant.outputs(time, &state.x, &force),
-        };
+        let r = state
+            .plant
+            .outputs_from(state.start.as_ref(), time, &state.x, &force);
         let out = r.as_ref().map_err(|e| e.to_string())?;
         set_v5(values, vr::ETA, &out.eta);
         set_v5(values, vr::NU, &out.nu);

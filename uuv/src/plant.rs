@@ -137,6 +137,19 @@ impl Plant {
         })
     }
 
+    /// `kept` if it is the start at (t, state), else a freshly computed one.
+    fn start_or_kept(
+        &self,
+        kept: Option<&Start>,
+        t: f64,
+        state: &PlantState,
+    ) -> Result<Start, ModelError> {
+        match kept {
+            Some(s) if s.is_at(t, &state.eta) => Ok(*s),
+            _ => self.start(t, state),
+        }
+    }
+
     /// The outputs at time t with `tau` currently applied (eta_ddot depends on tau).
     pub fn outputs(
         &self,
@@ -144,17 +157,19 @@ impl Plant {
         state: &PlantState,
         tau: &Vector5,
     ) -> Result<PlantOutputs, ModelError> {
-        self.outputs_from(&self.start(t, state)?, state, tau)
+        self.outputs_from(None, t, state, tau)
     }
 
-    /// [`Plant::outputs`] at the start's time, for `state` (whose pose the start must be at).
+    /// [`Plant::outputs`] from `start` (used when it is the start at (t, state), computed
+    /// otherwise, as in [`Plant::step_from`]).
     pub fn outputs_from(
         &self,
-        start: &Start,
+        start: Option<&Start>,
+        t: f64,
         state: &PlantState,
         tau: &Vector5,
     ) -> Result<PlantOutputs, ModelError> {
-        debug_assert!(start.is_at(start.t, &state.eta));
+        let start = self.start_or_kept(start, t, state)?;
         let att = &start.attitude;
         let tau_d = self.disturbance.at_half_angle(start.half);
         let d = self.derivative_at(att, state, &(tau + tau_d));
@@ -198,10 +213,7 @@ impl Plant {
         h: f64,
         tau: &Vector5,
     ) -> Result<Start, ModelError> {
-        let first = match start {
-            Some(s) if s.is_at(t, &state.eta) => *s,
-            _ => self.start(t, state)?,
-        };
+        let first = self.start_or_kept(start, t, state)?;
         let x = self.integrate(&first, state, h, tau)?;
         // The end's start is the pitch check of [`Plant::step`].
         let end = self.start(t + h, &x)?;
@@ -403,24 +415,31 @@ mod tests {
             let p = Plant::new(&config).unwrap();
             let (mut fresh, mut kept) = (PlantState::default(), PlantState::default());
             let mut start = p.start(0.0, &kept).unwrap();
+            let mut hits = 0;
             for k in 0..3000 {
                 let (t, h) = (k as f64 * 1e-3, 1e-3);
                 let tau = Vector5::new(5.0 * (0.01 * k as f64).sin(), 1.0, -2.0, 0.2, -0.1);
                 let a = p.outputs(t, &fresh, &tau).unwrap();
                 let b = p
-                    .outputs_from(&p.start(t, &kept).unwrap(), &kept, &tau)
+                    .outputs_from(Some(&p.start(t, &kept).unwrap()), t, &kept, &tau)
                     .unwrap();
                 assert_eq!(a, b);
-                if start.is_at(t, &kept.eta) {
-                    assert_eq!(p.outputs_from(&start, &kept, &tau).unwrap(), a);
-                }
+                // used when it is at (t, kept), recomputed when t is an ulp off
+                hits += start.is_at(t, &kept.eta) as usize;
+                assert_eq!(p.outputs_from(Some(&start), t, &kept, &tau).unwrap(), a);
                 p.step(&mut fresh, t, h, &tau).unwrap();
                 start = p.step_from(Some(&start), &mut kept, t, h, &tau).unwrap();
                 assert_eq!(fresh, kept, "k = {k}");
                 assert_eq!(start, p.start(t + h, &kept).unwrap());
             }
+            assert!(hits > 1000, "the kept start was used {hits} times");
             let other = p.start(1.0, &kept).unwrap();
             assert!(!other.is_at(2.0, &kept.eta));
+            let tau = Vector5::new(1.0, 2.0, 3.0, 0.1, 0.2);
+            assert_eq!(
+                p.outputs_from(Some(&other), 2.0, &kept, &tau).unwrap(),
+                p.outputs(2.0, &kept, &tau).unwrap()
+            );
         }
     }
 

@@ -105,11 +105,12 @@ impl ClosedLoop {
     /// evaluated at the slaves' own time `t_state` as an FMU does.
     pub fn sample(&self) -> Result<Sample, ModelError> {
         let t = self.t_state;
-        let x = &self.plant_state;
-        let plant = match &self.plant_start {
-            Some(s) if s.is_at(t, &x.eta) => self.plant.outputs_from(s, x, &self.tau_applied)?,
-            _ => self.plant.outputs(t, x, &self.tau_applied)?,
-        };
+        let plant = self.plant.outputs_from(
+            self.plant_start.as_ref(),
+            t,
+            &self.plant_state,
+            &self.tau_applied,
+        )?;
         let meas = Measurement {
             eta: plant.eta,
             eta_dot: plant.eta_dot,
