@@ -11,7 +11,7 @@ mod common;
 use std::hint::black_box;
 
 use criterion::measurement::WallTime;
-use criterion::{BenchmarkGroup, BenchmarkId, Criterion, criterion_group, criterion_main};
+use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 use uuv::plant::PlantConfig;
 use uuv_bench::{
     DirectController, DirectPlant, FmuController, FmuPlant, Fmus, H, Instance, Mode, Recorded,
@@ -23,36 +23,46 @@ fn fmus() -> Fmus {
     Fmus::load().unwrap_or_else(|e| panic!("{e}"))
 }
 
-fn plant_step(c: &mut Criterion) {
-    let fmus = fmus();
-    let rec = Recorded::paper(Mode::Ftdsmc, REPLAY);
-    let mut g = c.benchmark_group("plant_step_1ms");
-    let mut direct = DirectPlant::new(&PlantConfig::default(), H);
+/// Benchmarks `step(&mut it, i)` over the replayed inputs i = 0, 1, ...; `it` starts over
+/// from `new()` every `REPLAY` steps, so the state keeps following the paper's trajectory.
+fn replayed<T, R>(
+    g: &mut BenchmarkGroup<'_, WallTime>,
+    id: &str,
+    new: impl Fn() -> T,
+    mut step: impl FnMut(&mut T, usize) -> R,
+) {
+    let mut it = new();
     let mut i = 0usize;
-    g.bench_function("direct", |b| {
+    g.bench_function(id, |b| {
         b.iter(|| {
             if i == REPLAY {
-                direct = DirectPlant::new(&PlantConfig::default(), H);
+                it = new();
                 i = 0;
             }
-            let out = direct.step(black_box(&rec.tau[i]));
+            let out = step(&mut it, i);
             i += 1;
             black_box(out)
         })
     });
-    let mut fmu = FmuPlant::new(&fmus.plant, H, None).unwrap();
-    let mut i = 0usize;
-    g.bench_function("fmu_c_abi", |b| {
-        b.iter(|| {
-            if i == REPLAY {
-                fmu = FmuPlant::new(&fmus.plant, H, None).unwrap();
-                i = 0;
-            }
-            let out = fmu.step(black_box(&rec.tau[i]));
-            i += 1;
-            black_box(out[0])
-        })
-    });
+}
+
+fn plant_step(c: &mut Criterion) {
+    let fmus = fmus();
+    let rec = Recorded::paper(Mode::Ftdsmc, REPLAY);
+    let mut g = c.benchmark_group("plant_step_1ms");
+    let config = PlantConfig::default();
+    replayed(
+        &mut g,
+        "direct",
+        || DirectPlant::new(&config, H),
+        |d, i| d.step(black_box(&rec.tau[i])),
+    );
+    replayed(
+        &mut g,
+        "fmu_c_abi",
+        || FmuPlant::new(&fmus.plant, H, None).unwrap(),
+        |f, i| f.step(black_box(&rec.tau[i]))[0],
+    );
     g.finish();
 }
 
@@ -61,32 +71,18 @@ fn controller_step(c: &mut Criterion) {
     for mode in [Mode::Ftdsmc, Mode::Pd] {
         let rec = Recorded::paper(mode, REPLAY);
         let mut g = c.benchmark_group(format!("controller_step_{}", mode.name()));
-        let mut direct = DirectController::new(mode, H);
-        let mut i = 0usize;
-        g.bench_function("direct", |b| {
-            b.iter(|| {
-                if i == REPLAY {
-                    direct = DirectController::new(mode, H);
-                    i = 0;
-                }
-                let out = direct.step(black_box(&rec.meas[i]));
-                i += 1;
-                black_box(out)
-            })
-        });
-        let mut fmu = FmuController::new(&fmus.controller, mode, H).unwrap();
-        let mut i = 0usize;
-        g.bench_function("fmu_c_abi", |b| {
-            b.iter(|| {
-                if i == REPLAY {
-                    fmu = FmuController::new(&fmus.controller, mode, H).unwrap();
-                    i = 0;
-                }
-                let out = fmu.step(black_box(&rec.meas[i]));
-                i += 1;
-                black_box(out[0])
-            })
-        });
+        replayed(
+            &mut g,
+            "direct",
+            || DirectController::new(mode, H),
+            |d, i| d.step(black_box(&rec.meas[i])),
+        );
+        replayed(
+            &mut g,
+            "fmu_c_abi",
+            || FmuController::new(&fmus.controller, mode, H).unwrap(),
+            |f, i| f.step(black_box(&rec.meas[i]))[0],
+        );
         g.finish();
     }
 }
@@ -101,32 +97,18 @@ fn plant_substeps(c: &mut Criterion) {
             max_step,
             ..Default::default()
         };
-        let mut direct = DirectPlant::new(&config, H);
-        let mut i = 0usize;
-        g.bench_with_input(BenchmarkId::new("direct", n), &n, |b, _| {
-            b.iter(|| {
-                if i == REPLAY {
-                    direct = DirectPlant::new(&config, H);
-                    i = 0;
-                }
-                let out = direct.step(black_box(&rec.tau[i]));
-                i += 1;
-                black_box(out)
-            })
-        });
-        let mut fmu = FmuPlant::new(&fmus.plant, H, Some(max_step)).unwrap();
-        let mut i = 0usize;
-        g.bench_with_input(BenchmarkId::new("fmu_c_abi", n), &n, |b, _| {
-            b.iter(|| {
-                if i == REPLAY {
-                    fmu = FmuPlant::new(&fmus.plant, H, Some(max_step)).unwrap();
-                    i = 0;
-                }
-                let out = fmu.step(black_box(&rec.tau[i]));
-                i += 1;
-                black_box(out[0])
-            })
-        });
+        replayed(
+            &mut g,
+            &format!("direct/{n}"),
+            || DirectPlant::new(&config, H),
+            |d, i| d.step(black_box(&rec.tau[i])),
+        );
+        replayed(
+            &mut g,
+            &format!("fmu_c_abi/{n}"),
+            || FmuPlant::new(&fmus.plant, H, Some(max_step)).unwrap(),
+            |f, i| f.step(black_box(&rec.tau[i]))[0],
+        );
     }
     g.finish();
 }
@@ -137,46 +119,37 @@ fn plant_calls(c: &mut Criterion) {
     let fmus = fmus();
     let rec = Recorded::paper(Mode::Ftdsmc, REPLAY);
     let mut g = c.benchmark_group("plant_calls");
-    let mut direct = DirectPlant::new(&PlantConfig::default(), H);
-    let mut i = 0usize;
-    g.bench_function("direct_step_only", |b| {
-        b.iter(|| {
-            if i == REPLAY {
-                direct = DirectPlant::new(&PlantConfig::default(), H);
-                i = 0;
-            }
-            let t = i as f64 * H;
+    let config = PlantConfig::default();
+    replayed(
+        &mut g,
+        "direct_step_only",
+        || DirectPlant::new(&config, H),
+        |d, i| {
             // keeping the end's start, as the FMU does
-            let end = direct
+            let end = d
                 .plant
                 .step_from(
-                    direct.start.as_ref(),
-                    &mut direct.x,
-                    t,
+                    d.start.as_ref(),
+                    &mut d.x,
+                    i as f64 * H,
                     H,
                     black_box(&rec.tau[i]),
                 )
                 .expect("plant step");
-            direct.start = Some(end);
-            i += 1;
-        })
-    });
-    let mut fmu = FmuPlant::new(&fmus.plant, H, None).unwrap();
-    let mut i = 0usize;
-    g.bench_function("fmu_set_tau_and_do_step", |b| {
-        b.iter(|| {
-            if i == REPLAY {
-                fmu = FmuPlant::new(&fmus.plant, H, None).unwrap();
-                i = 0;
-            }
-            let t = i as f64 * H;
-            fmu.inst
+            d.start = Some(end);
+        },
+    );
+    replayed(
+        &mut g,
+        "fmu_set_tau_and_do_step",
+        || FmuPlant::new(&fmus.plant, H, None).unwrap(),
+        |f, i| {
+            f.inst
                 .set_real(&uuv_bench::PLANT_TAU, black_box(rec.tau[i].as_slice()))
                 .unwrap();
-            fmu.inst.do_step(t, H).unwrap();
-            i += 1;
-        })
-    });
+            f.inst.do_step(i as f64 * H, H).unwrap();
+        },
+    );
     let direct = DirectPlant::new(&PlantConfig::default(), H);
     let mut i = 0usize;
     g.bench_function("direct_outputs_only", |b| {
@@ -286,24 +259,19 @@ fn plant_step_scattered_vrs(c: &mut Criterion) {
         .iter()
         .flat_map(|&b| uuv_bench::PLANT_OUT[5 * b..5 * b + 5].to_vec())
         .collect();
-    let mut fmu = FmuPlant::new(&fmus.plant, H, None).unwrap();
-    let mut i = 0usize;
-    g.bench_function("fmu_c_abi", |b| {
-        b.iter(|| {
-            if i == REPLAY {
-                fmu = FmuPlant::new(&fmus.plant, H, None).unwrap();
-                i = 0;
-            }
-            let t = i as f64 * H;
-            fmu.inst
+    replayed(
+        &mut g,
+        "fmu_c_abi",
+        || FmuPlant::new(&fmus.plant, H, None).unwrap(),
+        |f, i| {
+            f.inst
                 .set_real(&uuv_bench::PLANT_TAU, black_box(rec.tau[i].as_slice()))
                 .unwrap();
-            fmu.inst.do_step(t, H).unwrap();
-            fmu.inst.get_real(&scattered, &mut fmu.out).unwrap();
-            i += 1;
-            black_box(fmu.out[0])
-        })
-    });
+            f.inst.do_step(i as f64 * H, H).unwrap();
+            f.inst.get_real(&scattered, &mut f.out).unwrap();
+            f.out[0]
+        },
+    );
     g.finish();
 }
 

@@ -63,23 +63,19 @@ fn save_restore_serialize(mode: i32) {
     let after_save = a.run(STEPS_AFTER).unwrap();
     assert_bit_identical("saving at 50 s perturbed the run", &expected, &after_save);
 
-    // Restore on the same instances (now at 60 s) and continue again to 60 s.
-    a.plant
-        .expect_ok(a.plant.set_fmu_state(sp), "plant fmi2SetFMUstate");
-    a.controller
-        .expect_ok(a.controller.set_fmu_state(sc), "controller fmi2SetFMUstate");
-    (a.k, a.t_state) = (SAVE_K, t_saved);
-    let restored = a.run(STEPS_AFTER).unwrap();
-    assert_bit_identical("restored on the same instances", &expected, &restored);
-
-    // Restore twice from one saved state: the state is not consumed.
-    a.plant
-        .expect_ok(a.plant.set_fmu_state(sp), "plant fmi2SetFMUstate");
-    a.controller
-        .expect_ok(a.controller.set_fmu_state(sc), "controller fmi2SetFMUstate");
-    (a.k, a.t_state) = (SAVE_K, t_saved);
-    let again = a.run(STEPS_AFTER).unwrap();
-    assert_bit_identical("restored a second time", &expected, &again);
+    // Restore on the same instances (now at 60 s) and continue again to 60 s; then once
+    // more from the same saved state: a state is not consumed by a restore.
+    let restore_and_run = |a: &mut ClosedLoop<Instance, Instance>, what: &str| {
+        a.plant
+            .expect_ok(a.plant.set_fmu_state(sp), "plant fmi2SetFMUstate");
+        a.controller
+            .expect_ok(a.controller.set_fmu_state(sc), "controller fmi2SetFMUstate");
+        (a.k, a.t_state) = (SAVE_K, t_saved);
+        let run = a.run(STEPS_AFTER).unwrap();
+        assert_bit_identical(what, &expected, &run);
+    };
+    restore_and_run(&mut a, "restored on the same instances");
+    restore_and_run(&mut a, "restored a second time");
 
     // Serialize, deserialize into fresh instances that were never initialized.
     let bp = a.plant.serialize_fmu_state(sp).expect("serialize plant");
