@@ -1,6 +1,7 @@
 //! The static interface of a model: its variables, log categories and default experiment,
 //! and everything generated from it (modelDescription.xml, GUID, documentation).
 
+use crate::instance::MachineState;
 use crate::units::{self, BaseUnit};
 use crate::values::Values;
 use serde::Serialize;
@@ -694,13 +695,30 @@ pub(crate) struct RealCheck {
     pub hi: f64,
 }
 
-/// [`RealCheck`] for every Real vr, stored as three parallel arrays so that the check of a
-/// run of consecutive vrs is a branch-free loop over slices (which LLVM vectorizes).
+/// [`RealCheck`] for every Real vr, stored as parallel arrays, plus prefix counts that answer
+/// the questions of a run `a..b` of consecutive vrs in O(1): is every vr in it settable in
+/// the current state, and does any have bounds beyond finiteness.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct RealChecks {
     pub settable: Vec<u16>,
     pub lo: Vec<f64>,
     pub hi: Vec<f64>,
+    /// Per machine state (`MachineState as usize`), `blocked_below[s][vr]` = the number of
+    /// vrs below `vr` that cannot be set in state `s` (length count + 1).
+    pub blocked_below: [Vec<u32>; MachineState::COUNT],
+    /// `bounded_below[vr]` = the number of vrs below `vr` with a bound other than
+    /// finiteness (`min`, `max` or `positive()`; length count + 1).
+    pub bounded_below: Vec<u32>,
+}
+
+/// `[0, f(0), f(0) + f(1), ...]`: the prefix counts of a predicate (length n + 1).
+fn prefix_counts(n: usize, f: impl Fn(usize) -> bool) -> Vec<u32> {
+    std::iter::once(0)
+        .chain((0..n).scan(0u32, |k, i| {
+            *k += f(i) as u32;
+            Some(*k)
+        }))
+        .collect()
 }
 
 impl RealChecks {
@@ -714,18 +732,29 @@ impl RealChecks {
         })
     }
 
-    /// Whether every `x[i]` may be set to Real vr `first + i` in the state with bit `bit`.
-    /// The caller guarantees that `first..first + x.len()` are known vrs.
+    /// Whether every `x[i]` may be set to Real vr `r.start + i` in machine state `state`.
+    /// The caller guarantees that `r` (of length `x.len()`) holds known vrs. Settability is
+    /// one subtraction; a run without bounds needs only the finiteness check.
     #[inline]
-    pub fn accepts_run(&self, first: usize, x: &[f64], bit: u16) -> bool {
-        let r = first..first + x.len();
-        let (settable, lo, hi) = (&self.settable[r.clone()], &self.lo[r.clone()], &self.hi[r]);
-        // No early exit: a failure is rare and re-checked by the slow path anyway.
-        let mut ok = true;
-        for i in 0..x.len() {
-            ok &= (settable[i] & bit != 0) & (x[i] >= lo[i]) & (x[i] <= hi[i]);
+    pub fn accepts_run(&self, r: std::ops::Range<usize>, x: &[f64], state: MachineState) -> bool {
+        let blocked = &self.blocked_below[state as usize];
+        if blocked[r.end] != blocked[r.start] {
+            return false;
         }
-        ok
+        if self.bounded_below[r.end] == self.bounded_below[r.start] {
+            crate::run::all_finite(x)
+        } else {
+            crate::run::all_within(x, &self.lo[r.clone()], &self.hi[r])
+        }
+    }
+
+    /// Fills the prefix counts from `settable`, `lo` and `hi`.
+    fn count_prefixes(&mut self) {
+        let n = self.settable.len();
+        self.blocked_below =
+            MachineState::ALL.map(|s| prefix_counts(n, |i| self.settable[i] & s.bit() == 0));
+        self.bounded_below =
+            prefix_counts(n, |i| self.lo[i] != -f64::MAX || self.hi[i] != f64::MAX);
     }
 }
 
@@ -777,6 +806,7 @@ impl Checks {
                 settable: vec![0; nr],
                 lo: vec![0.0; nr],
                 hi: vec![0.0; nr],
+                ..Default::default()
             },
             integer: vec![
                 IntegerCheck {
@@ -817,13 +847,10 @@ impl Checks {
                 Kind::String { .. } => {}
             }
         }
+        c.real.count_prefixes();
         c.outputs_below = types.map(|t| {
-            std::iter::once(0)
-                .chain(c.is_output[t.index()].iter().scan(0u32, |k, &o| {
-                    *k += o as u32;
-                    Some(*k)
-                }))
-                .collect()
+            let is_output = &c.is_output[t.index()];
+            prefix_counts(is_output.len(), |i| is_output[i])
         });
         c
     }
@@ -1611,25 +1638,45 @@ mod tests {
                 }
             }
         }
-        // The run check agrees with the per-value check, for every pair of neighbours.
+        // The run check (prefix counts + slice checks) agrees with the per-value check for
+        // every run of every length, in every state, with every value at every position.
         let real = &md.checks().real;
         let fast = |vr: usize, x: f64, s: MachineState| {
             let c = real.get(vr).unwrap();
             c.settable & s.bit() != 0 && x >= c.lo && x <= c.hi
         };
-        for s in states {
-            for vr in 0..real.settable.len() - 1 {
-                for a in xs {
-                    assert_eq!(real.accepts_run(vr, &[a], s.bit()), fast(vr, a, s));
-                    for b in xs {
-                        assert_eq!(
-                            real.accepts_run(vr, &[a, b], s.bit()),
-                            fast(vr, a, s) && fast(vr + 1, b, s),
-                            "vr {vr}.. = [{a:?}, {b:?}] in {s:?}"
-                        );
+        let count = real.settable.len();
+        for s in MachineState::ALL {
+            for start in 0..count {
+                for end in start + 1..=count {
+                    for a in xs {
+                        for b in xs {
+                            for at in start..end {
+                                let mut x = vec![a; end - start];
+                                x[at - start] = b;
+                                let each = (start..end).all(|vr| fast(vr, x[vr - start], s));
+                                assert_eq!(
+                                    real.accepts_run(start..end, &x, s),
+                                    each,
+                                    "vrs {start}..{end} = {x:?} in {s:?}"
+                                );
+                            }
+                        }
                     }
                 }
             }
+        }
+        assert_eq!(real.bounded_below, [0, 0, 0, 1, 2, 3, 4, 4, 4]);
+        assert_eq!(
+            real.blocked_below[MachineState::StepComplete as usize],
+            [0, 0, 1, 2, 3, 4, 5, 6, 7]
+        );
+        assert_eq!(
+            real.blocked_below[MachineState::Instantiated as usize],
+            [0, 0, 1, 1, 1, 1, 1, 2, 3]
+        );
+        for (i, s) in MachineState::ALL.into_iter().enumerate() {
+            assert_eq!(s as usize, i);
         }
         assert!(real.get(real.settable.len()).is_none());
         assert_eq!(md.checks().outputs_below[0], [0, 0, 1, 1, 1, 1, 1, 1, 2]);

@@ -2,6 +2,7 @@
 //! and FMU state. Everything here is safe Rust; `abi` turns raw C arguments into slices.
 
 use crate::description::{Causality, Kind, ModelDescription, VarType};
+use crate::run::{as_run, copy_finite};
 use crate::sys;
 use crate::values::Values;
 use crate::{Fmi2Model, StepError};
@@ -40,6 +41,19 @@ pub enum MachineState {
 }
 
 impl MachineState {
+    pub(crate) const COUNT: usize = 8;
+    /// Every state, in discriminant order (`ALL[s as usize] == s`).
+    pub(crate) const ALL: [MachineState; Self::COUNT] = [
+        MachineState::Instantiated,
+        MachineState::InitializationMode,
+        MachineState::StepComplete,
+        MachineState::StepFailed,
+        MachineState::StepCanceled,
+        MachineState::Terminated,
+        MachineState::Error,
+        MachineState::Fatal,
+    ];
+
     pub(crate) const fn bit(self) -> u16 {
         1 << self as u16
     }
@@ -243,34 +257,6 @@ pub(crate) struct Instance<M: Fmi2Model> {
     string_out: Vec<CString>,
 }
 
-/// Whether every value is finite, branch-free (LLVM vectorizes it): `|x| <= f64::MAX`
-/// fails for NaN and +-inf.
-#[inline]
-fn all_finite(x: &[f64]) -> bool {
-    let mut ok = true;
-    for &v in x {
-        ok &= v.abs() <= f64::MAX;
-    }
-    ok
-}
-
-/// `vrs` as the range `first..first + n` when it is one (hosts usually pass a vector's
-/// entries in vr order) and every vr in it is below `count`; `None` otherwise (including
-/// for an empty `vrs`), and the caller takes the per-value path.
-#[inline]
-fn as_run(vrs: &[u32], count: usize) -> Option<std::ops::Range<usize>> {
-    let &first = vrs.first()?;
-    // Branch-free (vectorized): any entry that is not first + i leaves a bit set.
-    let mut diff = 0u32;
-    for (i, &vr) in vrs.iter().enumerate() {
-        diff |= vr ^ first.wrapping_add(i as u32);
-    }
-    // end <= 2^32: the entries did not wrap past u32::MAX
-    let end = first as usize + vrs.len();
-    (diff == 0 && end <= count.min((u32::MAX as usize).saturating_add(1)))
-        .then_some(first as usize..end)
-}
-
 fn within(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * b.abs().max(1.0)
 }
@@ -471,11 +457,10 @@ impl<M: Fmi2Model> Instance<M> {
             if below[r.end] != below[r.start] {
                 self.refresh_outputs()?;
             }
-            let src = &self.d.values.reals[r];
-            if !all_finite(src) {
+            if !copy_finite(out, &self.d.values.reals[r]) {
+                out.fill(0.0);
                 return self.non_finite_output(vrs);
             }
-            out.copy_from_slice(src);
             return Ok(OK);
         }
         if self.check_get(VarType::Real, vrs)? {
@@ -580,20 +565,20 @@ impl<M: Fmi2Model> Instance<M> {
         self.d.outputs_dirty = true;
     }
 
-    /// Fast path: a run of consecutive vrs is checked branch-free over slices of the
-    /// `RealChecks` table (state mask, one range compare per value) and copied as a slice;
-    /// other vr lists take one lookup per value. Any failure re-runs the descriptive checks
+    /// Fast path: for a run of consecutive vrs, settability in this state and "any bounds
+    /// beyond finiteness" are O(1) lookups in the `RealChecks` prefix counts, the values are
+    /// checked branch-free and copied inline; other vr lists take one lookup per value. Any failure re-runs the descriptive checks
     /// for the message, and nothing is stored unless every value passes.
     #[inline]
     pub fn set_real(&mut self, vrs: &[u32], x: &[f64]) -> Res {
         let checks = &M::description().checks().real;
-        let bit = self.d.machine.bit();
         if let Some(r) = as_run(vrs, checks.settable.len()) {
-            if !checks.accepts_run(r.start, x, bit) {
+            if !checks.accepts_run(r.clone(), x, self.d.machine) {
                 return self.set_real_slow(vrs, x);
             }
-            self.d.values.reals[r].copy_from_slice(x);
+            crate::run::copy(&mut self.d.values.reals[r], x);
         } else {
+            let bit = self.d.machine.bit();
             for (&vr, &xi) in vrs.iter().zip(x) {
                 match checks.get(vr as usize) {
                     Some(c) if c.settable & bit != 0 && xi >= c.lo && xi <= c.hi => {}
@@ -723,12 +708,13 @@ impl<M: Fmi2Model> Instance<M> {
     // ---- stepping ----------------------------------------------------------------------
 
     pub fn do_step(&mut self, t: f64, h: f64) -> Res {
-        if !(h.is_finite() && h > 0.0) {
+        // `h <= f64::MAX` and `t.abs() <= f64::MAX`: finiteness in one compare each
+        if !(h > 0.0 && h <= f64::MAX) {
             return err(format!(
                 "communicationStepSize must be finite and > 0, got {h}"
             ));
         }
-        if !(t.is_finite() && within(t, self.d.time)) {
+        if !(t.abs() <= f64::MAX && within(t, self.d.time)) {
             return err(format!(
                 "currentCommunicationPoint {t} differs from the instance time {}",
                 self.d.time
@@ -1048,42 +1034,6 @@ mod tests {
             }
             assert_eq!(allowed::of(name), *mask);
         }
-    }
-
-    #[test]
-    fn all_finite_detects_every_non_finite_value() {
-        let base = vec![1.5; 12];
-        assert!(super::all_finite(&base));
-        assert!(super::all_finite(&[]));
-        for i in 0..12 {
-            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -f64::NAN] {
-                let mut v = base.clone();
-                v[i] = bad;
-                assert!(!super::all_finite(&v), "i = {i}, x = {bad}");
-                assert!(super::all_finite(&v[..i]));
-            }
-            let mut v = base.clone();
-            v[i] = -f64::MAX;
-            v[11 - i] = f64::MAX;
-            assert!(super::all_finite(&v));
-        }
-    }
-
-    #[test]
-    fn as_run_finds_exactly_the_runs_of_known_vrs() {
-        use super::as_run;
-        assert_eq!(as_run(&[], 10), None);
-        assert_eq!(as_run(&[3], 10), Some(3..4));
-        assert_eq!(as_run(&[0, 1, 2, 3, 4], 5), Some(0..5));
-        assert_eq!(as_run(&[5, 6, 7], 10), Some(5..8));
-        assert_eq!(as_run(&[5, 6, 7], 7), None); // 7 is unknown
-        assert_eq!(as_run(&[9], 9), None);
-        assert_eq!(as_run(&[5, 7, 6], 10), None);
-        assert_eq!(as_run(&[5, 6, 6], 10), None);
-        assert_eq!(as_run(&[1, 0], 10), None);
-        // wrapping past u32::MAX is never a run of known vrs
-        assert_eq!(as_run(&[u32::MAX, 0], usize::MAX), None);
-        assert_eq!(as_run(&[u32::MAX], 10), None);
     }
 
     #[test]

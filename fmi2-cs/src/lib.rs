@@ -129,6 +129,7 @@ pub mod generated;
 pub mod host;
 mod instance;
 mod resource;
+mod run;
 pub mod units;
 mod values;
 mod vector;

@@ -185,6 +185,7 @@ static DESCRIPTION: LazyLock<ModelDescription> = LazyLock::new(|| {
     .build()
 });
 
+#[inline(always)]
 fn v5(values: &Values, first: u32) -> Vector5 {
     Vector5::from(values.reals::<5>(first))
 }
@@ -209,6 +210,9 @@ pub struct ControllerFmuState {
 }
 
 impl ControllerFmuState {
+    /// Inlined so that the measurement and the reference are built where the controller
+    /// reads them (returned by value, the 30 values were copied twice more per call).
+    #[inline(always)]
     fn inputs(&self, values: &Values, t: f64) -> (Measurement, ReferenceSample) {
         let meas = Measurement {
             eta: v5(values, vr::ETA),
