@@ -126,17 +126,15 @@ fn plant_calls(c: &mut Criterion) {
         || DirectPlant::new(&config, H),
         |d, i| {
             // keeping the end's start, as the FMU does
-            let end = d
-                .plant
+            d.plant
                 .step_from(
-                    d.start.as_ref(),
+                    &mut d.start,
                     &mut d.x,
                     i as f64 * H,
                     H,
                     black_box(&rec.tau[i]),
                 )
                 .expect("plant step");
-            d.start = Some(end);
         },
     );
     replayed(

@@ -211,18 +211,14 @@ impl DirectPlant {
     #[inline]
     pub fn step(&mut self, tau: &Vector5) -> PlantOutputs {
         let t = self.k as f64 * self.h;
-        let end = self
-            .plant
-            .step_from(self.start.as_ref(), &mut self.x, t, self.h, tau)
+        self.plant
+            .step_from(&mut self.start, &mut self.x, t, self.h, tau)
             .expect("plant step");
         self.k += 1;
         // The FMU's own time after fmi2DoStep(t, h) is fl(t + h): the end's time.
-        let out = self
-            .plant
-            .outputs_from(Some(&end), t + self.h, &self.x, tau)
-            .expect("plant outputs");
-        self.start = Some(end);
-        out
+        self.plant
+            .outputs_from(self.start.as_ref(), t + self.h, &self.x, tau)
+            .expect("plant outputs")
     }
 }
 

@@ -257,6 +257,12 @@ pub(crate) struct Instance<M: Fmi2Model> {
     string_out: Vec<CString>,
 }
 
+#[cold]
+#[inline(never)]
+fn update_failed(m: String) -> Failure {
+    Failure::Error(format!("computing the outputs failed: {m}"))
+}
+
 fn within(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * b.abs().max(1.0)
 }
@@ -411,23 +417,33 @@ impl<M: Fmi2Model> Instance<M> {
 
     // ---- lazy outputs ----------------------------------------------------------------
 
+    /// Recomputes the outputs if an input, a step or a restore made them stale. Inlined
+    /// into the gets for the common case (stepping, state present); initialization mode,
+    /// which builds a scratch state, is out of line.
+    #[inline(always)]
     fn refresh_outputs(&mut self) -> Result<(), Failure> {
         if !self.d.outputs_dirty {
             return Ok(());
         }
         let d = &mut self.d;
         if d.machine == MachineState::InitializationMode {
-            let s = M::initialize(&d.values, d.start_time)
-                .map_err(|m| Failure::Error(format!("initialization failed: {m}")))?;
-            M::update_outputs(&s, &mut d.values, d.start_time)
-                .map_err(|m| Failure::Error(format!("computing the outputs failed: {m}")))?;
-            self.init_state = Some(s);
-        } else if let Some(s) = &d.model {
-            M::update_outputs(s, &mut d.values, d.time)
-                .map_err(|m| Failure::Error(format!("computing the outputs failed: {m}")))?;
-        } else {
-            return Ok(());
+            return self.refresh_outputs_in_initialization();
         }
+        if let Some(s) = &d.model {
+            M::update_outputs(s, &mut d.values, d.time).map_err(update_failed)?;
+            d.outputs_dirty = false;
+        }
+        Ok(())
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn refresh_outputs_in_initialization(&mut self) -> Result<(), Failure> {
+        let d = &mut self.d;
+        let s = M::initialize(&d.values, d.start_time)
+            .map_err(|m| Failure::Error(format!("initialization failed: {m}")))?;
+        M::update_outputs(&s, &mut d.values, d.start_time).map_err(update_failed)?;
+        self.init_state = Some(s);
         self.d.outputs_dirty = false;
         Ok(())
     }

@@ -18,6 +18,25 @@ fn at_block<T>(x: &[T], at: usize) -> &[T; B] {
     x[at..at + B].try_into().expect("a block of B")
 }
 
+/// Calls `ok(at)` for the blocks `at = 0, B, 2B, ...` and, if `B` does not divide `n`, for
+/// the last block `n - B` (overlapping), until one returns false; whether all returned true.
+/// `n >= B`. Up to two blocks (the 5-value vectors here) need no loop at all.
+#[inline(always)]
+fn all_blocks(n: usize, mut ok: impl FnMut(usize) -> bool) -> bool {
+    debug_assert!(n >= B);
+    if n <= 2 * B {
+        return ok(0) && (n == B || ok(n - B));
+    }
+    let mut at = 0;
+    while at + B <= n {
+        if !ok(at) {
+            return false;
+        }
+        at += B;
+    }
+    at == n || ok(n - B)
+}
+
 /// `vrs` as the range `first..first + n` when it is one and it lies below `count`; `None`
 /// otherwise (including for an empty `vrs`), and the caller takes the per-value path.
 #[inline(always)]
@@ -39,24 +58,18 @@ pub(crate) fn as_run(vrs: &[u32], count: usize) -> Option<Range<usize>> {
         }
         return (d == 0).then_some(first as usize..end);
     }
-    let mismatch = |at: usize| {
-        let mut d = 0u32;
-        for (j, &vr) in at_block(vrs, at).iter().enumerate() {
-            d |= vr ^ first.wrapping_add((at + j) as u32);
-        }
-        d != 0
-    };
-    let mut at = 0;
-    while at + B <= n {
-        if mismatch(at) {
-            return None;
-        }
-        at += B;
-    }
-    if at < n && mismatch(n - B) {
-        return None;
-    }
-    Some(first as usize..end)
+    all_blocks(
+        n,
+        #[inline(always)]
+        |at: usize| {
+            let mut d = 0u32;
+            for (j, &vr) in at_block(vrs, at).iter().enumerate() {
+                d |= vr ^ first.wrapping_add((at + j) as u32);
+            }
+            d == 0
+        },
+    )
+    .then_some(first as usize..end)
 }
 
 /// Whether `|x| <= f64::MAX` for every value, i.e. none is NaN or +-inf.
@@ -70,21 +83,17 @@ pub(crate) fn all_finite(x: &[f64]) -> bool {
         }
         return ok;
     }
-    let finite = |at: usize| {
-        let mut ok = true;
-        for v in at_block(x, at) {
-            ok &= v.abs() <= f64::MAX;
-        }
-        ok
-    };
-    let mut at = 0;
-    while at + B <= n {
-        if !finite(at) {
-            return false;
-        }
-        at += B;
-    }
-    at == n || finite(n - B)
+    all_blocks(
+        n,
+        #[inline(always)]
+        |at: usize| {
+            let mut ok = true;
+            for v in at_block(x, at) {
+                ok &= v.abs() <= f64::MAX;
+            }
+            ok
+        },
+    )
 }
 
 /// `dst.copy_from_slice(src)` for two slices of the same length, and whether every value
@@ -102,24 +111,20 @@ pub(crate) fn copy_finite(dst: &mut [f64], src: &[f64]) -> bool {
         }
         return ok;
     }
-    let mut block = |at: usize| {
-        let s: [f64; B] = *at_block(src, at);
-        let d: &mut [f64; B] = (&mut dst[at..at + B]).try_into().expect("a block of B");
-        *d = s;
-        let mut ok = true;
-        for v in s {
-            ok &= v.abs() <= f64::MAX;
-        }
-        ok
-    };
-    let mut at = 0;
-    while at + B <= n {
-        if !block(at) {
-            return false;
-        }
-        at += B;
-    }
-    at == n || block(n - B)
+    all_blocks(
+        n,
+        #[inline(always)]
+        |at: usize| {
+            let s: [f64; B] = *at_block(src, at);
+            let d: &mut [f64; B] = (&mut dst[at..at + B]).try_into().expect("a block of B");
+            *d = s;
+            let mut ok = true;
+            for v in s {
+                ok &= v.abs() <= f64::MAX;
+            }
+            ok
+        },
+    )
 }
 
 /// Whether `lo[i] <= x[i] <= hi[i]` for every `i` (false for NaN); the three slices have
@@ -146,19 +151,16 @@ pub(crate) fn copy(dst: &mut [f64], src: &[f64]) {
         }
         return;
     }
-    let mut block = |at: usize| {
-        let s: [f64; B] = *at_block(src, at);
-        let d: &mut [f64; B] = (&mut dst[at..at + B]).try_into().expect("a block of B");
-        *d = s;
-    };
-    let mut at = 0;
-    while at + B <= n {
-        block(at);
-        at += B;
-    }
-    if at < n {
-        block(n - B);
-    }
+    all_blocks(
+        n,
+        #[inline(always)]
+        |at| {
+            let s: [f64; B] = *at_block(src, at);
+            let d: &mut [f64; B] = (&mut dst[at..at + B]).try_into().expect("a block of B");
+            *d = s;
+            true
+        },
+    );
 }
 
 #[cfg(test)]

@@ -209,17 +209,16 @@ impl Fmi2Model for UuvPlant {
     ) -> Result<(), StepError> {
         // The state cannot be represented beyond the pitch singularity or with non-finite
         // values: discard the step (the layer keeps the last good state and outputs).
-        let end = state
+        state
             .plant
             .step_from(
-                state.start.as_ref(),
+                &mut state.start,
                 &mut state.x,
                 t,
                 h,
                 &Self::applied_force(values),
             )
             .map_err(|e| StepError::Discard(format!("step from t = {t} s: {e}")))?;
-        state.start = Some(end);
         Ok(())
     }
 }

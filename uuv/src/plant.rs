@@ -51,8 +51,8 @@ pub struct PlantOutputs {
 
 /// What every evaluation of the plant at (t, x) computes with libm: sin/cos of the attitude
 /// of `x.eta` and of t/2 (the phase of the disturbance, eq. 29). The outputs at (t, x) and a
-/// step from (t, x) both begin with it: [`Plant::step_from`] returns the one at the step's
-/// end, so a caller that keeps it and hands it to [`Plant::outputs_from`] and to the next
+/// step from (t, x) both begin with it: [`Plant::step_from`] replaces it by the one at the
+/// step's end, so a caller that keeps it and hands it to [`Plant::outputs_from`] and to the next
 /// step pays for it once per step instead of twice. The values are exactly those a fresh
 /// evaluation computes, so results do not depend on whether a start was kept.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -137,16 +137,18 @@ impl Plant {
         })
     }
 
-    /// `kept` if it is the start at (t, state), else a freshly computed one.
-    fn start_or_kept(
+    /// `kept` if it is the start at (t, state), else a freshly computed one (stored in
+    /// `fresh`). Borrowed, not copied: a 72-byte copy of the kept start cost more than using it.
+    fn start_or_kept<'a>(
         &self,
-        kept: Option<&Start>,
+        kept: Option<&'a Start>,
+        fresh: &'a mut Option<Start>,
         t: f64,
         state: &PlantState,
-    ) -> Result<Start, ModelError> {
+    ) -> Result<&'a Start, ModelError> {
         match kept {
-            Some(s) if s.is_at(t, &state.eta) => Ok(*s),
-            _ => self.start(t, state),
+            Some(s) if s.is_at(t, &state.eta) => Ok(s),
+            _ => Ok(fresh.insert(self.start(t, state)?)),
         }
     }
 
@@ -169,7 +171,8 @@ impl Plant {
         state: &PlantState,
         tau: &Vector5,
     ) -> Result<PlantOutputs, ModelError> {
-        let start = self.start_or_kept(start, t, state)?;
+        let mut fresh = None;
+        let start = self.start_or_kept(start, &mut fresh, t, state)?;
         let att = &start.attitude;
         let tau_d = self.disturbance.at_half_angle(start.half);
         let d = self.derivative_at(att, state, &(tau + tau_d));
@@ -202,23 +205,27 @@ impl Plant {
         Ok(())
     }
 
-    /// [`Plant::step`] from `start` (used when it is the start at (t, state), computed
-    /// otherwise); returns the start at the end, (t + h, new state), for the outputs there
-    /// and the next step. On error `state` is unchanged.
+    /// [`Plant::step`] from the kept `start` (used when it is the start at (t, state),
+    /// computed otherwise), which is replaced by the start at the end, (t + h, new state), for
+    /// the outputs there and the next step. Updated in place: returned by value, the start
+    /// was copied through two return slots and loaded wider than it was stored. On error
+    /// `state` and `start` are unchanged.
     pub fn step_from(
         &self,
-        start: Option<&Start>,
+        start: &mut Option<Start>,
         state: &mut PlantState,
         t: f64,
         h: f64,
         tau: &Vector5,
-    ) -> Result<Start, ModelError> {
-        let first = self.start_or_kept(start, t, state)?;
-        let x = self.integrate(&first, state, h, tau)?;
+    ) -> Result<(), ModelError> {
+        let mut fresh = None;
+        let first = self.start_or_kept(start.as_ref(), &mut fresh, t, state)?;
+        let x = self.integrate(first, state, h, tau)?;
         // The end's start is the pitch check of [`Plant::step`].
         let end = self.start(t + h, &x)?;
         *state = x;
-        Ok(end)
+        *start = Some(end);
+        Ok(())
     }
 
     /// The state after h from `start` (at time t and `state`) in ceil(h / max_step) sub-steps.
@@ -414,7 +421,7 @@ mod tests {
             };
             let p = Plant::new(&config).unwrap();
             let (mut fresh, mut kept) = (PlantState::default(), PlantState::default());
-            let mut start = p.start(0.0, &kept).unwrap();
+            let mut start = Some(p.start(0.0, &kept).unwrap());
             let mut hits = 0;
             for k in 0..3000 {
                 let (t, h) = (k as f64 * 1e-3, 1e-3);
@@ -425,12 +432,12 @@ mod tests {
                     .unwrap();
                 assert_eq!(a, b);
                 // used when it is at (t, kept), recomputed when t is an ulp off
-                hits += start.is_at(t, &kept.eta) as usize;
-                assert_eq!(p.outputs_from(Some(&start), t, &kept, &tau).unwrap(), a);
+                hits += start.unwrap().is_at(t, &kept.eta) as usize;
+                assert_eq!(p.outputs_from(start.as_ref(), t, &kept, &tau).unwrap(), a);
                 p.step(&mut fresh, t, h, &tau).unwrap();
-                start = p.step_from(Some(&start), &mut kept, t, h, &tau).unwrap();
+                p.step_from(&mut start, &mut kept, t, h, &tau).unwrap();
                 assert_eq!(fresh, kept, "k = {k}");
-                assert_eq!(start, p.start(t + h, &kept).unwrap());
+                assert_eq!(start, Some(p.start(t + h, &kept).unwrap()));
             }
             assert!(hits > 1000, "the kept start was used {hits} times");
             let other = p.start(1.0, &kept).unwrap();

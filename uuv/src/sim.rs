@@ -131,14 +131,13 @@ impl ClosedLoop {
         // The step runs from the master's t_k, like fmi2DoStep(t_k, h).
         let (t, h) = (self.time(), self.config.h);
         self.tau_applied = sample.control.tau;
-        let end = self.plant.step_from(
-            self.plant_start.as_ref(),
+        self.plant.step_from(
+            &mut self.plant_start,
             &mut self.plant_state,
             t,
             h,
             &self.tau_applied,
         )?;
-        self.plant_start = Some(end);
         let p = &sample.plant;
         let meas = Measurement {
             eta: p.eta,
