@@ -41,19 +41,12 @@ impl Values {
         let i = first_vr as usize;
         self.reals[i..i + N].copy_from_slice(x);
     }
-    /// Set the Real variables `first_vr .. first_vr + x.len()` from `x`, one 8-byte load per
-    /// value. For results the model has just computed: the compiler would otherwise copy
-    /// with 16- or 32-byte loads, and a load spanning several of the stores that wrote the
-    /// values cannot be forwarded from them (a store-forwarding stall per load, ~50 ns per
-    /// plant step measured; BENCHMARKS.md).
+    /// Set the Real variables `first_vr .. first_vr + x.len()` from `x`, copied inline in
+    /// blocks of 4 (no `memcpy` call: its dispatch costs more than copying 25 values).
     #[inline]
     pub fn set_reals_from(&mut self, first_vr: u32, x: &[f64]) {
         let i = first_vr as usize;
-        for (d, s) in self.reals[i..i + x.len()].iter_mut().zip(x) {
-            // SAFETY: `s` is a reference, so the pointer is valid, aligned and initialized;
-            // the volatile read only keeps the load at 8 bytes (it cannot be widened).
-            *d = unsafe { std::ptr::read_volatile(s) };
-        }
+        crate::run::copy(&mut self.reals[i..i + x.len()], x);
     }
     /// Value of Integer variable `vr`.
     #[inline]
