@@ -2,7 +2,7 @@
 //! and FMU state. Everything here is safe Rust; `abi` turns raw C arguments into slices.
 
 use crate::description::{Causality, Kind, ModelDescription, VarType};
-use crate::run::{as_run, copy_finite};
+use crate::run::{as_run, copy_run_finite, span};
 use crate::sys;
 use crate::values::Values;
 use crate::{Fmi2Model, StepError};
@@ -464,20 +464,20 @@ impl<M: Fmi2Model> Instance<M> {
 
     /// Never hands NaN/inf to the host: a model that computed a non-finite output gets
     /// fmi2Error when that output is read (inputs and parameters are finite by the checks
-    /// of `fmi2SetReal`). Fast path for a run of consecutive vrs: whether it holds an output
-    /// is one subtraction, and the values are checked and copied as slices.
+    /// of `fmi2SetReal`). Fast path for a run of consecutive vrs: whether its span holds an
+    /// output is one subtraction, and the values are copied while the run and finiteness are
+    /// checked. Anything unusual (not a run, a non-finite value, a failed refresh) takes the
+    /// per-value path, which decides and reports exactly as if there were no fast path.
     #[inline]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Res {
-        if let Some(r) = as_run(vrs, self.d.values.reals.len()) {
+        if let Some(r) = span(vrs, self.d.values.reals.len()) {
             let below = &M::description().checks().outputs_below[VarType::Real as usize];
-            if below[r.end] != below[r.start] {
-                self.refresh_outputs()?;
+            // refreshing for a list that turns out not to be a run is harmless: it computes
+            // what any output read would
+            let fresh = below[r.end] == below[r.start] || self.refresh_outputs().is_ok();
+            if fresh && copy_run_finite(out, &self.d.values.reals[r], vrs) {
+                return Ok(OK);
             }
-            if !copy_finite(out, &self.d.values.reals[r]) {
-                out.fill(0.0);
-                return self.non_finite_output(vrs);
-            }
-            return Ok(OK);
         }
         if self.check_get(VarType::Real, vrs)? {
             self.refresh_outputs()?;

@@ -41,13 +41,8 @@ fn all_blocks(n: usize, mut ok: impl FnMut(usize) -> bool) -> bool {
 /// otherwise (including for an empty `vrs`), and the caller takes the per-value path.
 #[inline(always)]
 pub(crate) fn as_run(vrs: &[u32], count: usize) -> Option<Range<usize>> {
-    let &first = vrs.first()?;
-    let n = vrs.len();
-    // end <= 2^32: first + i never wraps past u32::MAX for an accepted run
-    let end = first as usize + n;
-    if end > count.min((u32::MAX as usize).saturating_add(1)) {
-        return None;
-    }
+    let r = span(vrs, count)?;
+    let (first, n, end) = (vrs[0], vrs.len(), r.end);
     // Any entry that is not first + i leaves a bit set. The exit after each mismatching
     // block also keeps LLVM from vectorizing across blocks (which it does badly for SSE2
     // and these lengths): each block becomes one vector operation.
@@ -96,18 +91,31 @@ pub(crate) fn all_finite(x: &[f64]) -> bool {
     )
 }
 
-/// `dst.copy_from_slice(src)` for two slices of the same length, and whether every value
-/// is finite (`|x| <= f64::MAX`). Stops at the first block with a non-finite value, so
-/// `dst` is then only partly written: the caller overwrites it.
+/// `first..first + n` for `vrs = [first, ...]` of length `n > 0` when that span lies below
+/// `count`; whether `vrs` really is that run is left to the caller ([`as_run`] checks it
+/// first, [`copy_run_finite`] while it copies).
 #[inline(always)]
-pub(crate) fn copy_finite(dst: &mut [f64], src: &[f64]) -> bool {
+pub(crate) fn span(vrs: &[u32], count: usize) -> Option<Range<usize>> {
+    let &first = vrs.first()?;
+    // end <= 2^32: first + i never wraps past u32::MAX for an accepted run
+    let end = first as usize + vrs.len();
+    (end <= count.min((u32::MAX as usize).saturating_add(1))).then_some(first as usize..end)
+}
+
+/// For a `vrs` whose [`span`] is the span of `src`: copies `src` into `dst` (same length)
+/// while checking that `vrs` is that run and that every value is finite, in one pass. `false`
+/// as soon as a block fails either check, with `dst` then partly written: the caller takes
+/// its per-value path, which rewrites `dst` and names the problem.
+#[inline(always)]
+pub(crate) fn copy_run_finite(dst: &mut [f64], src: &[f64], vrs: &[u32]) -> bool {
     let n = dst.len();
-    let src = &src[..n];
+    let (src, vrs) = (&src[..n], &vrs[..n]);
+    let first = vrs[0];
     if n < B {
         let mut ok = true;
         for i in 0..n {
             dst[i] = src[i];
-            ok &= src[i].abs() <= f64::MAX;
+            ok &= (src[i].abs() <= f64::MAX) & (vrs[i] == first.wrapping_add(i as u32));
         }
         return ok;
     }
@@ -115,14 +123,22 @@ pub(crate) fn copy_finite(dst: &mut [f64], src: &[f64]) -> bool {
         n,
         #[inline(always)]
         |at: usize| {
-            let s: [f64; B] = *at_block(src, at);
-            let d: &mut [f64; B] = (&mut dst[at..at + B]).try_into().expect("a block of B");
-            *d = s;
-            let mut ok = true;
-            for v in s {
-                ok &= v.abs() <= f64::MAX;
+            let mut d = 0u32;
+            for (j, &vr) in at_block(vrs, at).iter().enumerate() {
+                d |= vr ^ first.wrapping_add((at + j) as u32);
             }
-            ok
+            // two exits, not one combined mask: LLVM merges the masks with many shuffles
+            if d != 0 {
+                return false;
+            }
+            let s: [f64; B] = *at_block(src, at);
+            let t: &mut [f64; B] = (&mut dst[at..at + B]).try_into().expect("a block of B");
+            *t = s;
+            let mut finite = true;
+            for v in s {
+                finite &= v.abs() <= f64::MAX;
+            }
+            finite
         },
     )
 }
@@ -240,23 +256,38 @@ mod tests {
     }
 
     #[test]
-    fn copy_finite_copies_and_detects_every_non_finite_value() {
-        for n in 0..=25 {
+    fn copy_run_finite_copies_a_run_and_rejects_non_runs_and_non_finite_values() {
+        for n in 1..=25usize {
             let src: Vec<f64> = (0..n).map(|i| i as f64 - 7.25).collect();
+            let run: Vec<u32> = (3..3 + n as u32).collect();
             let mut dst = vec![-1.0; n];
-            assert!(copy_finite(&mut dst, &src));
+            assert!(copy_run_finite(&mut dst, &src, &run));
             assert_eq!(dst, src);
             for i in 0..n {
                 for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
                     let mut s = src.clone();
                     s[i] = bad;
                     assert!(
-                        !copy_finite(&mut vec![0.0; n], &s),
+                        !copy_run_finite(&mut vec![0.0; n], &s, &run),
                         "n = {n}, i = {i}, {bad}"
                     );
                 }
+                if i > 0 {
+                    for wrong in [0, run[i] - 1, run[i] + 1, u32::MAX] {
+                        let mut v = run.clone();
+                        v[i] = wrong;
+                        assert!(
+                            !copy_run_finite(&mut vec![0.0; n], &src, &v),
+                            "n = {n}, v[{i}] = {wrong}"
+                        );
+                    }
+                }
             }
         }
+        assert_eq!(span(&[], 10), None);
+        assert_eq!(span(&[4, 0, 0], 7), Some(4..7));
+        assert_eq!(span(&[4, 0, 0], 6), None);
+        assert_eq!(span(&[u32::MAX, 0], usize::MAX), None);
     }
 
     #[test]
