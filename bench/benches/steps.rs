@@ -273,10 +273,85 @@ fn plant_step_scattered_vrs(c: &mut Criterion) {
     g.finish();
 }
 
+/// A floor under any FMI layer: the three calls of a step (set, get, step) through function
+/// pointers that cannot be inlined, each doing only its copy, with the lengths known at
+/// compile time (no state machine, no value-reference, range or NaN checks, no model, no
+/// run-time length). What `fmi2SetReal` / `fmi2GetReal` / `fmi2DoStep` cost beyond this is
+/// the checks, the bookkeeping and the C ABI itself.
+struct Floor {
+    values: [f64; 64],
+    time: f64,
+}
+
+#[inline(never)]
+fn floor_set<const N: usize>(f: &mut Floor, first: usize, x: &[f64; N]) -> i32 {
+    let dst: &mut [f64; N] = (&mut f.values[first..first + N]).try_into().unwrap();
+    *dst = *x;
+    0
+}
+
+#[inline(never)]
+fn floor_get<const N: usize>(f: &Floor, first: usize, out: &mut [f64; N]) -> i32 {
+    *out = f.values[first..first + N].try_into().unwrap();
+    0
+}
+
+#[inline(never)]
+fn floor_step(f: &mut Floor, t: f64, h: f64) -> i32 {
+    f.time = t + h;
+    0
+}
+
+fn c_abi_floor(c: &mut Criterion) {
+    let rec = Recorded::paper(Mode::Ftdsmc, REPLAY);
+    let mut g = c.benchmark_group("c_abi_floor");
+    type Set<const N: usize> = fn(&mut Floor, usize, &[f64; N]) -> i32;
+    type Get<const N: usize> = fn(&Floor, usize, &mut [f64; N]) -> i32;
+    type Step = fn(&mut Floor, f64, f64) -> i32;
+    let (set5, set15, get20, step): (Set<5>, Set<15>, Get<20>, Step) =
+        black_box((floor_set::<5>, floor_set::<15>, floor_get::<20>, floor_step));
+    let new = || {
+        (
+            Floor {
+                values: [0.0; 64],
+                time: 0.0,
+            },
+            [0.0; 20],
+        )
+    };
+    // what the harness and the replayed input cost alone (subtract from the two below)
+    replayed(&mut g, "harness_only", new, |(f, out), i| {
+        let tau: [f64; 5] = rec.tau[i].into();
+        out[0] = black_box(&tau)[0] + f.time;
+        out[0]
+    });
+    // the plant's shape: set tau (5), step, get 20 outputs
+    replayed(&mut g, "plant_set5_step_get20", new, |(f, out), i| {
+        let tau: [f64; 5] = rec.tau[i].into();
+        let mut s = set5(f, 0, black_box(&tau));
+        s |= step(f, i as f64 * H, H);
+        s |= get20(f, 10, out);
+        (s, out[0])
+    });
+    // the controller's shape: set 15 inputs, get 20 outputs, step
+    replayed(&mut g, "controller_set15_get20_step", new, |(f, out), i| {
+        let m = black_box(&rec.meas[i]);
+        let mut input = [0.0; 15];
+        input[0..5].copy_from_slice(m.eta.as_slice());
+        input[5..10].copy_from_slice(m.eta_dot.as_slice());
+        input[10..15].copy_from_slice(m.eta_ddot.as_slice());
+        let mut s = set15(f, 0, &input);
+        s |= get20(f, 30, out);
+        s |= step(f, i as f64 * H, H);
+        (s, out[0])
+    });
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     config = common::config();
     targets = plant_step, controller_step, plant_substeps, plant_calls, controller_calls,
-        plant_step_scattered_vrs
+        plant_step_scattered_vrs, c_abi_floor
 }
 criterion_main!(benches);
