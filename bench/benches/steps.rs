@@ -81,7 +81,7 @@ fn controller_step(c: &mut Criterion) {
             &mut g,
             "fmu_c_abi",
             || FmuController::new(&fmus.controller, mode, H).unwrap(),
-            |f, i| f.step(black_box(&rec.meas[i]))[0],
+            |f, i| f.step(black_box(&rec.inputs[i]))[0],
         );
         g.finish();
     }
@@ -223,12 +223,8 @@ fn controller_calls(c: &mut Criterion) {
     g.bench_function("fmu_set_inputs_and_get_outputs", |b| {
         b.iter(|| {
             i = (i + 1) % REPLAY;
-            let m = black_box(&rec.meas[i]);
-            fmu.input[0..5].copy_from_slice(m.eta.as_slice());
-            fmu.input[5..10].copy_from_slice(m.eta_dot.as_slice());
-            fmu.input[10..15].copy_from_slice(m.eta_ddot.as_slice());
             fmu.inst
-                .set_real(&uuv_bench::CONTROLLER_IN, &fmu.input)
+                .set_real(&uuv_bench::CONTROLLER_IN, black_box(&rec.inputs[i]))
                 .unwrap();
             fmu.inst
                 .get_real(&uuv_bench::CONTROLLER_OUT, &mut fmu.out)
@@ -236,7 +232,7 @@ fn controller_calls(c: &mut Criterion) {
             black_box(fmu.out[0])
         })
     });
-    let input = fmu.input;
+    let input = rec.inputs[1];
     set_only_and_clean_get(
         &mut g,
         &mut fmu.inst,
@@ -333,14 +329,9 @@ fn c_abi_floor(c: &mut Criterion) {
         s |= get20(f, 10, out);
         (s, out[0])
     });
-    // the controller's shape: set 15 inputs, get 20 outputs, step
+    // the controller's shape: set 15 inputs (the array a master holds), get 20 outputs, step
     replayed(&mut g, "controller_set15_get20_step", new, |(f, out), i| {
-        let m = black_box(&rec.meas[i]);
-        let mut input = [0.0; 15];
-        input[0..5].copy_from_slice(m.eta.as_slice());
-        input[5..10].copy_from_slice(m.eta_dot.as_slice());
-        input[10..15].copy_from_slice(m.eta_ddot.as_slice());
-        let mut s = set15(f, 0, &input);
+        let mut s = set15(f, 0, black_box(&rec.inputs[i]));
         s |= get20(f, 30, out);
         s |= step(f, i as f64 * H, H);
         (s, out[0])

@@ -163,6 +163,9 @@ pub struct Recorded {
     pub tau: Vec<Vector5>,
     /// The controller's measurement at t_k (eta, eta_dot, eta_ddot).
     pub meas: Vec<Measurement>,
+    /// The same 15 values as one array, as a master holds them after reading the plant's
+    /// outputs (what it passes to the controller's `fmi2SetReal` without copying).
+    pub inputs: Vec<[f64; 15]>,
 }
 
 impl Recorded {
@@ -171,16 +174,26 @@ impl Recorded {
         let mut lp = ClosedLoop::new(mode.sim_config()).expect("paper config");
         let mut tau = Vec::with_capacity(steps);
         let mut meas = Vec::with_capacity(steps);
+        let mut inputs = Vec::with_capacity(steps);
         for _ in 0..steps {
             let s = lp.step().expect("paper closed loop");
             tau.push(s.control.tau);
-            meas.push(Measurement {
+            let m = Measurement {
                 eta: s.plant.eta,
                 eta_dot: s.plant.eta_dot,
                 eta_ddot: s.plant.eta_ddot,
-            });
+            };
+            let mut input = [0.0; 15];
+            for (block, v) in input
+                .chunks_exact_mut(5)
+                .zip([&m.eta, &m.eta_dot, &m.eta_ddot])
+            {
+                block.copy_from_slice(v.as_slice());
+            }
+            meas.push(m);
+            inputs.push(input);
         }
-        Recorded { tau, meas }
+        Recorded { tau, meas, inputs }
     }
 }
 
@@ -301,10 +314,10 @@ impl DirectController {
 }
 
 /// The controller through the C ABI: `fmi2SetReal(eta, eta_dot, eta_ddot)`,
-/// `fmi2GetReal(tau, e, s, eta_d)`, `fmi2DoStep`.
+/// `fmi2GetReal(tau, e, s, eta_d)`, `fmi2DoStep`. The inputs come as the array a master
+/// holds ([`Recorded::inputs`]), as in the closed loop, where they are the plant's outputs.
 pub struct FmuController<'a> {
     pub inst: Instance<'a>,
-    pub input: [f64; 15],
     pub out: [f64; 20],
     pub k: u64,
     pub h: f64,
@@ -314,7 +327,6 @@ impl<'a> FmuController<'a> {
     pub fn new(fmu: &'a Fmu, mode: Mode, h: f64) -> Result<FmuController<'a>, String> {
         Ok(FmuController {
             inst: controller_instance(fmu, "controller", None, mode)?,
-            input: [0.0; 15],
             out: [0.0; 20],
             k: 0,
             h,
@@ -322,13 +334,10 @@ impl<'a> FmuController<'a> {
     }
 
     #[inline]
-    pub fn step(&mut self, meas: &Measurement) -> &[f64; 20] {
+    pub fn step(&mut self, input: &[f64; 15]) -> &[f64; 20] {
         let t = self.k as f64 * self.h;
-        self.input[0..5].copy_from_slice(meas.eta.as_slice());
-        self.input[5..10].copy_from_slice(meas.eta_dot.as_slice());
-        self.input[10..15].copy_from_slice(meas.eta_ddot.as_slice());
         self.inst
-            .set_real(&CONTROLLER_IN, &self.input)
+            .set_real(&CONTROLLER_IN, input)
             .expect("set inputs");
         self.inst
             .get_real(&CONTROLLER_OUT, &mut self.out)
@@ -529,7 +538,11 @@ mod tests {
         let mut p = DirectPlant::new(&PlantConfig::default(), H);
         let mut c = DirectController::new(Mode::Ftdsmc, H);
         for k in 0..200 {
-            let out = c.step(&rec.meas[k]);
+            let m = &rec.meas[k];
+            assert_eq!(rec.inputs[k][..5], *m.eta.as_slice());
+            assert_eq!(rec.inputs[k][5..10], *m.eta_dot.as_slice());
+            assert_eq!(rec.inputs[k][10..], *m.eta_ddot.as_slice());
+            let out = c.step(m);
             assert_eq!(out.tau, rec.tau[k]);
             let po = p.step(&rec.tau[k]);
             if k + 1 < 200 {

@@ -152,7 +152,7 @@ fn main() {
             (
                 || FmuController::new(&fmus.controller, mode, H).unwrap(),
                 |f: &mut FmuController, k| {
-                    black_box(f.step(&rec.meas[k])[0]);
+                    black_box(f.step(&rec.inputs[k])[0]);
                 },
             ),
         );

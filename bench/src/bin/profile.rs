@@ -73,7 +73,7 @@ fn main() {
         "ftdsmc-fmu" | "pd-fmu" => {
             let mut c = FmuController::new(&fmus.controller, mode, H).unwrap();
             measured(n, |k| {
-                black_box(c.step(&rec.meas[k % m]));
+                black_box(c.step(&rec.inputs[k % m]));
             });
         }
         "loop-direct" => {
