@@ -713,12 +713,14 @@ pub(crate) struct RealChecks {
 
 /// `[0, f(0), f(0) + f(1), ...]`: the prefix counts of a predicate (length n + 1).
 fn prefix_counts(n: usize, f: impl Fn(usize) -> bool) -> Vec<u32> {
-    std::iter::once(0)
-        .chain((0..n).scan(0u32, |k, i| {
-            *k += f(i) as u32;
-            Some(*k)
-        }))
-        .collect()
+    let mut counts = Vec::with_capacity(n + 1);
+    let mut k = 0u32;
+    counts.push(k);
+    for i in 0..n {
+        k += f(i) as u32;
+        counts.push(k);
+    }
+    counts
 }
 
 impl RealChecks {

@@ -97,9 +97,10 @@
 //!   parameters return the stored value. A get never hands out NaN/inf: a non-finite value
 //!   among those requested is fmi2Error naming the output.
 //! * **Fast paths**: a `fmi2SetReal` / `fmi2GetReal` whose value references form one run
-//!   of consecutive vrs (hosts pass vectors in order) is checked branch-free over slices of
-//!   precomputed tables and copied as a slice; any other list is checked value by value.
-//!   Both give the same results and the same errors.
+//!   of consecutive vrs (hosts pass vectors in order) is checked with prefix counts (is an
+//!   output in it, is every vr settable in this state, has any a bound beyond finiteness)
+//!   and with block-wise checks and inline copies of 4 values at a time; any other list is
+//!   checked value by value. Both give the same results and the same errors.
 //! * **Steps are transactional**: a failed step leaves the model state as it was before
 //!   it (the layer steps the state in place after backing it up, and restores the backup on
 //!   failure; a model whose `do_step` is itself transactional can declare
