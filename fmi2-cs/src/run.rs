@@ -37,6 +37,27 @@ fn all_blocks(n: usize, mut ok: impl FnMut(usize) -> bool) -> bool {
     at == n || ok(n - B)
 }
 
+/// Whether the block of `vrs` at `at` is `first + at, first + at + 1, ...` (one vector
+/// compare: every entry that differs leaves a bit set, no early exit inside the block).
+#[inline(always)]
+fn block_is_run(vrs: &[u32], first: u32, at: usize) -> bool {
+    let mut d = 0u32;
+    for (j, &vr) in at_block(vrs, at).iter().enumerate() {
+        d |= vr ^ first.wrapping_add((at + j) as u32);
+    }
+    d == 0
+}
+
+/// Whether every value of a block is finite (`|x| <= f64::MAX` fails for NaN and +-inf).
+#[inline(always)]
+fn block_is_finite(x: &[f64; B]) -> bool {
+    let mut ok = true;
+    for v in x {
+        ok &= v.abs() <= f64::MAX;
+    }
+    ok
+}
+
 /// `vrs` as the range `first..first + n` when it is one and it lies below `count`; `None`
 /// otherwise (including for an empty `vrs`), and the caller takes the per-value path.
 #[inline(always)]
@@ -56,13 +77,7 @@ pub(crate) fn as_run(vrs: &[u32], count: usize) -> Option<Range<usize>> {
     all_blocks(
         n,
         #[inline(always)]
-        |at: usize| {
-            let mut d = 0u32;
-            for (j, &vr) in at_block(vrs, at).iter().enumerate() {
-                d |= vr ^ first.wrapping_add((at + j) as u32);
-            }
-            d == 0
-        },
+        |at: usize| block_is_run(vrs, first, at),
     )
     .then_some(first as usize..end)
 }
@@ -81,13 +96,7 @@ pub(crate) fn all_finite(x: &[f64]) -> bool {
     all_blocks(
         n,
         #[inline(always)]
-        |at: usize| {
-            let mut ok = true;
-            for v in at_block(x, at) {
-                ok &= v.abs() <= f64::MAX;
-            }
-            ok
-        },
+        |at: usize| block_is_finite(at_block(x, at)),
     )
 }
 
@@ -123,22 +132,14 @@ pub(crate) fn copy_run_finite(dst: &mut [f64], src: &[f64], vrs: &[u32]) -> bool
         n,
         #[inline(always)]
         |at: usize| {
-            let mut d = 0u32;
-            for (j, &vr) in at_block(vrs, at).iter().enumerate() {
-                d |= vr ^ first.wrapping_add((at + j) as u32);
-            }
             // two exits, not one combined mask: LLVM merges the masks with many shuffles
-            if d != 0 {
+            if !block_is_run(vrs, first, at) {
                 return false;
             }
             let s: [f64; B] = *at_block(src, at);
             let t: &mut [f64; B] = (&mut dst[at..at + B]).try_into().expect("a block of B");
             *t = s;
-            let mut finite = true;
-            for v in s {
-                finite &= v.abs() <= f64::MAX;
-            }
-            finite
+            block_is_finite(&s)
         },
     )
 }
