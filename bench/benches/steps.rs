@@ -46,23 +46,33 @@ fn replayed<T, R>(
     });
 }
 
-fn plant_step(c: &mut Criterion) {
-    let fmus = fmus();
-    let rec = Recorded::paper(Mode::Ftdsmc, REPLAY);
-    let mut g = c.benchmark_group("plant_step_1ms");
-    let config = PlantConfig::default();
+/// The plant's direct / C-ABI pair with `n` RK4 sub-steps per 1 ms step, as `direct{id}`
+/// and `fmu_c_abi{id}`.
+fn plant_pair(g: &mut BenchmarkGroup<'_, WallTime>, fmus: &Fmus, rec: &Recorded, n: u32, id: &str) {
+    let max_step = H / n as f64;
+    let config = PlantConfig {
+        max_step,
+        ..Default::default()
+    };
     replayed(
-        &mut g,
-        "direct",
+        g,
+        &format!("direct{id}"),
         || DirectPlant::new(&config, H),
         |d, i| d.step(black_box(&rec.tau[i])),
     );
     replayed(
-        &mut g,
-        "fmu_c_abi",
-        || FmuPlant::new(&fmus.plant, H, None).unwrap(),
+        g,
+        &format!("fmu_c_abi{id}"),
+        || FmuPlant::new(&fmus.plant, H, Some(max_step)).unwrap(),
         |f, i| f.step(black_box(&rec.tau[i]))[0],
     );
+}
+
+fn plant_step(c: &mut Criterion) {
+    let fmus = fmus();
+    let rec = Recorded::paper(Mode::Ftdsmc, REPLAY);
+    let mut g = c.benchmark_group("plant_step_1ms");
+    plant_pair(&mut g, &fmus, &rec, 1, "");
     g.finish();
 }
 
@@ -92,23 +102,7 @@ fn plant_substeps(c: &mut Criterion) {
     let rec = Recorded::paper(Mode::Ftdsmc, REPLAY);
     let mut g = c.benchmark_group("plant_substeps_per_1ms_step");
     for n in [1u32, 2, 4, 8, 16, 32] {
-        let max_step = H / n as f64;
-        let config = PlantConfig {
-            max_step,
-            ..Default::default()
-        };
-        replayed(
-            &mut g,
-            &format!("direct/{n}"),
-            || DirectPlant::new(&config, H),
-            |d, i| d.step(black_box(&rec.tau[i])),
-        );
-        replayed(
-            &mut g,
-            &format!("fmu_c_abi/{n}"),
-            || FmuPlant::new(&fmus.plant, H, Some(max_step)).unwrap(),
-            |f, i| f.step(black_box(&rec.tau[i]))[0],
-        );
+        plant_pair(&mut g, &fmus, &rec, n, &format!("/{n}"));
     }
     g.finish();
 }

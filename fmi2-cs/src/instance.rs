@@ -583,8 +583,9 @@ impl<M: Fmi2Model> Instance<M> {
 
     /// Fast path: for a run of consecutive vrs, settability in this state and "any bounds
     /// beyond finiteness" are O(1) lookups in the `RealChecks` prefix counts, the values are
-    /// checked branch-free and copied inline; other vr lists take one lookup per value. Any failure re-runs the descriptive checks
-    /// for the message, and nothing is stored unless every value passes.
+    /// checked branch-free and copied inline; other vr lists take one lookup per value. Any
+    /// failure re-runs the descriptive checks for the message, and nothing is stored unless
+    /// every value passes.
     #[inline]
     pub fn set_real(&mut self, vrs: &[u32], x: &[f64]) -> Res {
         let checks = &M::description().checks().real;

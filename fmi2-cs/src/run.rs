@@ -63,7 +63,7 @@ fn block_is_finite(x: &[f64; B]) -> bool {
 #[inline(always)]
 pub(crate) fn as_run(vrs: &[u32], count: usize) -> Option<Range<usize>> {
     let r = span(vrs, count)?;
-    let (first, n, end) = (vrs[0], vrs.len(), r.end);
+    let (first, n) = (vrs[0], vrs.len());
     // Any entry that is not first + i leaves a bit set. The exit after each mismatching
     // block also keeps LLVM from vectorizing across blocks (which it does badly for SSE2
     // and these lengths): each block becomes one vector operation.
@@ -72,14 +72,14 @@ pub(crate) fn as_run(vrs: &[u32], count: usize) -> Option<Range<usize>> {
         for (i, &vr) in vrs.iter().enumerate() {
             d |= vr ^ first.wrapping_add(i as u32);
         }
-        return (d == 0).then_some(first as usize..end);
+        return (d == 0).then_some(r);
     }
     all_blocks(
         n,
         #[inline(always)]
         |at: usize| block_is_run(vrs, first, at),
     )
-    .then_some(first as usize..end)
+    .then_some(r)
 }
 
 /// Whether `|x| <= f64::MAX` for every value, i.e. none is NaN or +-inf.
