@@ -13,6 +13,7 @@ use std::hint::black_box;
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 use uuv::plant::PlantConfig;
+use uuv_bench::floor::{Checked, CheckedCalls, Floor, FloorCalls};
 use uuv_bench::{
     DirectController, DirectPlant, FmuController, FmuPlant, Fmus, H, Instance, Mode, Recorded,
 };
@@ -263,73 +264,47 @@ fn plant_step_scattered_vrs(c: &mut Criterion) {
     g.finish();
 }
 
-/// A floor under any FMI layer: the three calls of a step (set, get, step) through function
-/// pointers that cannot be inlined, each doing only its copy, with the lengths known at
-/// compile time (no state machine, no value-reference, range or NaN checks, no model, no
-/// run-time length). What `fmi2SetReal` / `fmi2GetReal` / `fmi2DoStep` cost beyond this is
-/// the checks, the bookkeeping and the C ABI itself.
-struct Floor {
-    values: [f64; 64],
-    time: f64,
-}
-
-#[inline(never)]
-fn floor_set<const N: usize>(f: &mut Floor, first: usize, x: &[f64; N]) -> i32 {
-    let dst: &mut [f64; N] = (&mut f.values[first..first + N]).try_into().unwrap();
-    *dst = *x;
-    0
-}
-
-#[inline(never)]
-fn floor_get<const N: usize>(f: &Floor, first: usize, out: &mut [f64; N]) -> i32 {
-    *out = f.values[first..first + N].try_into().unwrap();
-    0
-}
-
-#[inline(never)]
-fn floor_step(f: &mut Floor, t: f64, h: f64) -> i32 {
-    f.time = t + h;
-    0
-}
-
+/// The floors of `uuv_bench::floor`, both shapes, with and without the checks.
 fn c_abi_floor(c: &mut Criterion) {
     let rec = Recorded::paper(Mode::Ftdsmc, REPLAY);
     let mut g = c.benchmark_group("c_abi_floor");
-    type Set<const N: usize> = fn(&mut Floor, usize, &[f64; N]) -> i32;
-    type Get<const N: usize> = fn(&Floor, usize, &mut [f64; N]) -> i32;
-    type Step = fn(&mut Floor, f64, f64) -> i32;
-    let (set5, set15, get20, step): (Set<5>, Set<15>, Get<20>, Step) =
-        black_box((floor_set::<5>, floor_set::<15>, floor_get::<20>, floor_step));
-    let new = || {
-        (
-            Floor {
-                values: [0.0; 64],
-                time: 0.0,
-            },
-            [0.0; 20],
-        )
-    };
-    // what the harness and the replayed input cost alone (subtract from the two below)
-    replayed(&mut g, "harness_only", new, |(f, out), i| {
+    let calls = FloorCalls::default();
+    let checked = CheckedCalls::default();
+    let new = || (Floor::default(), [0.0; 20]);
+    // what the harness and the replayed input cost alone (subtract from the others)
+    replayed(&mut g, "harness_only", new, |(_, out), i| {
         let tau: [f64; 5] = rec.tau[i].into();
-        out[0] = black_box(&tau)[0] + f.time;
+        out[0] = black_box(&tau)[0];
         out[0]
     });
-    // the plant's shape: set tau (5), step, get 20 outputs
     replayed(&mut g, "plant_set5_step_get20", new, |(f, out), i| {
         let tau: [f64; 5] = rec.tau[i].into();
-        let mut s = set5(f, 0, black_box(&tau));
-        s |= step(f, i as f64 * H, H);
-        s |= get20(f, 10, out);
+        let s = calls.plant_step(f, black_box(&tau), i as f64 * H, H, out);
         (s, out[0])
     });
-    // the controller's shape: set 15 inputs (the array a master holds), get 20 outputs, step
     replayed(&mut g, "controller_set15_get20_step", new, |(f, out), i| {
-        let mut s = set15(f, 0, black_box(&rec.inputs[i]));
-        s |= get20(f, 30, out);
-        s |= step(f, i as f64 * H, H);
+        let s = calls.controller_step(f, black_box(&rec.inputs[i]), i as f64 * H, H, out);
         (s, out[0])
     });
+    replayed(
+        &mut g,
+        "checked_plant_set5_step_get20",
+        || (Checked::new(5), [0.0; 20]),
+        |(c, out), i| {
+            let tau: [f64; 5] = rec.tau[i].into();
+            let s = checked.plant_step(c, black_box(&tau), H, out);
+            (s, out[0])
+        },
+    );
+    replayed(
+        &mut g,
+        "checked_controller_set15_get20_step",
+        || (Checked::new(15), [0.0; 20]),
+        |(c, out), i| {
+            let s = checked.controller_step(c, black_box(&rec.inputs[i]), H, out);
+            (s, out[0])
+        },
+    );
     g.finish();
 }
 

@@ -6,6 +6,8 @@
 //! - the same work two ways: [`DirectPlant`] / [`DirectController`] call `uuv` directly,
 //!   [`FmuPlant`] / [`FmuController`] go through `fmi2SetReal` / `fmi2DoStep` /
 //!   `fmi2GetReal`;
+//! - [`floor`]: the same three calls with no model behind them, with and without the
+//!   checklist's checks: what any FMI layer costs at least;
 //! - closed loops of the paper scenario through the C ABI ([`FmuClosedLoop`]) and directly
 //!   (`uuv::sim::ClosedLoop`).
 //!
@@ -13,6 +15,7 @@
 //! build them with `cargo build --release -p fmu-plant -p fmu-controller` in the same
 //! target directory.
 
+pub mod floor;
 pub mod host;
 
 pub use host::{CallError, Fmu, Instance};

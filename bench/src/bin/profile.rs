@@ -7,11 +7,13 @@
 //! ```
 //!
 //! `profile plant-fmu 2000 8`: 8 RK4 sub-steps per step. Variants: plant-direct, plant-fmu, ftdsmc-direct, ftdsmc-fmu, pd-direct, pd-fmu,
-//! loop-direct, loop-fmu (the FTDSMC closed loop).
+//! loop-direct, loop-fmu (the FTDSMC closed loop), and the floors of `uuv_bench::floor`:
+//! floor-plant, floor-controller, checked-plant, checked-controller.
 
 use std::hint::black_box;
 
 use uuv::plant::PlantConfig;
+use uuv_bench::floor::{Checked, CheckedCalls, FMI_OK, Floor, FloorCalls};
 use uuv_bench::{
     DirectController, DirectPlant, FmuClosedLoop, FmuController, FmuPlant, Fmus, H, Mode, Recorded,
     direct_closed_loop,
@@ -29,7 +31,8 @@ fn measured(n: usize, mut f: impl FnMut(usize)) {
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let usage = "usage: profile VARIANT STEPS [SUBSTEPS] (VARIANT: plant-direct plant-fmu ftdsmc-direct \
-                 ftdsmc-fmu pd-direct pd-fmu loop-direct loop-fmu)";
+                 ftdsmc-fmu pd-direct pd-fmu loop-direct loop-fmu floor-plant floor-controller \
+                 checked-plant checked-controller)";
     let (Some(variant), Some(n)) = (
         args.get(1),
         args.get(2).and_then(|s| s.parse::<usize>().ok()),
@@ -85,6 +88,34 @@ fn main() {
             let mut lp = FmuClosedLoop::new(&fmus, Mode::Ftdsmc, n as f64 * H).unwrap();
             measured(1, |_| {
                 black_box(lp.run(n as u64).unwrap());
+            });
+        }
+        "floor-plant" | "floor-controller" => {
+            let calls = FloorCalls::default();
+            let (mut f, mut out) = (Floor::default(), [0.0; 20]);
+            let plant = variant == "floor-plant";
+            measured(n, |k| {
+                let t = k as f64 * H;
+                let s = if plant {
+                    calls.plant_step(&mut f, &rec.tau[k % m].into(), t, H, &mut out)
+                } else {
+                    calls.controller_step(&mut f, &rec.inputs[k % m], t, H, &mut out)
+                };
+                black_box((s, out[0]));
+            });
+        }
+        "checked-plant" | "checked-controller" => {
+            let calls = CheckedCalls::default();
+            let plant = variant == "checked-plant";
+            let (mut c, mut out) = (Checked::new(if plant { 5 } else { 15 }), [0.0; 20]);
+            measured(n, |k| {
+                let s = if plant {
+                    calls.plant_step(&mut c, &rec.tau[k % m].into(), H, &mut out)
+                } else {
+                    calls.controller_step(&mut c, &rec.inputs[k % m], H, &mut out)
+                };
+                assert_eq!(s, FMI_OK);
+                black_box(out[0]);
             });
         }
         _ => {
