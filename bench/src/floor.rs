@@ -161,26 +161,42 @@ impl Checked {
     }
 }
 
-#[inline(never)]
-fn checked_set(c: Option<&mut Checked>, vr: Option<&[u32]>, x: Option<&[f64]>) -> i32 {
-    let Some(c) = c else { return FMI_ERROR };
+/// The checks a set and a get share: the component and both arrays present, the call
+/// allowed in the current state, one run of known reals. `Ok(None)`: no value references,
+/// nothing to do; `Ok(Some((c, first)))`: the run starts at `first`.
+#[inline(always)]
+fn value_call<'c>(
+    c: Option<&'c mut Checked>,
+    vr: Option<&[u32]>,
+    values_len: Option<usize>,
+) -> Result<Option<(&'c mut Checked, usize)>, i32> {
+    let c = c.ok_or(FMI_ERROR)?;
     if SET_GET_STATES & (1 << c.state) == 0 {
-        return FMI_ERROR;
+        return Err(FMI_ERROR);
     }
-    let (Some(vr), Some(x)) = (vr, x) else {
-        return FMI_ERROR;
+    let (Some(vr), Some(n)) = (vr, values_len) else {
+        return Err(FMI_ERROR);
     };
-    if vr.len() != x.len() {
-        return FMI_ERROR;
+    if vr.len() != n {
+        return Err(FMI_ERROR);
     }
     if vr.is_empty() {
-        return FMI_OK;
+        return Ok(None);
     }
-    let Some(first) = c.run(vr) else {
-        return FMI_ERROR;
+    let first = c.run(vr).ok_or(FMI_ERROR)?;
+    Ok(Some((c, first)))
+}
+
+#[inline(never)]
+fn checked_set(c: Option<&mut Checked>, vr: Option<&[u32]>, x: Option<&[f64]>) -> i32 {
+    let (c, first) = match value_call(c, vr, x.map(<[f64]>::len)) {
+        Ok(Some(run)) => run,
+        Ok(None) => return FMI_OK,
+        Err(status) => return status,
     };
-    let end = first + vr.len();
-    if c.settable_below[end] - c.settable_below[first] != vr.len() as u32
+    let x = x.unwrap_or_default();
+    let end = first + x.len();
+    if c.settable_below[end] - c.settable_below[first] != x.len() as u32
         || !x.iter().all(|v| v.is_finite())
     {
         return FMI_ERROR;
@@ -192,25 +208,15 @@ fn checked_set(c: Option<&mut Checked>, vr: Option<&[u32]>, x: Option<&[f64]>) -
 
 #[inline(never)]
 fn checked_get(c: Option<&mut Checked>, vr: Option<&[u32]>, out: Option<&mut [f64]>) -> i32 {
-    let Some(c) = c else { return FMI_ERROR };
-    if SET_GET_STATES & (1 << c.state) == 0 {
-        return FMI_ERROR;
-    }
-    let (Some(vr), Some(out)) = (vr, out) else {
-        return FMI_ERROR;
+    let (c, first) = match value_call(c, vr, out.as_deref().map(<[f64]>::len)) {
+        Ok(Some(run)) => run,
+        Ok(None) => return FMI_OK,
+        Err(status) => return status,
     };
-    if vr.len() != out.len() {
-        return FMI_ERROR;
-    }
-    if vr.is_empty() {
-        return FMI_OK;
-    }
-    let Some(first) = c.run(vr) else {
-        return FMI_ERROR;
-    };
+    let out = out.unwrap_or_default();
     // a model would compute its outputs here
     c.dirty = false;
-    out.copy_from_slice(&c.values[first..first + vr.len()]);
+    out.copy_from_slice(&c.values[first..first + out.len()]);
     FMI_OK
 }
 
