@@ -136,12 +136,7 @@ fn plant_calls(c: &mut Criterion) {
         &mut g,
         "fmu_set_tau_and_do_step",
         || FmuPlant::new(&fmus.plant, H, None).unwrap(),
-        |f, i| {
-            f.inst
-                .set_real(&uuv_bench::PLANT_TAU, black_box(rec.tau[i].as_slice()))
-                .unwrap();
-            f.inst.do_step(i as f64 * H, H).unwrap();
-        },
+        |f, i| f.set_tau_and_step(black_box(&rec.tau[i])),
     );
     let direct = DirectPlant::new(&PlantConfig::default(), H);
     let mut i = 0usize;
@@ -253,10 +248,7 @@ fn plant_step_scattered_vrs(c: &mut Criterion) {
         "fmu_c_abi",
         || FmuPlant::new(&fmus.plant, H, None).unwrap(),
         |f, i| {
-            f.inst
-                .set_real(&uuv_bench::PLANT_TAU, black_box(rec.tau[i].as_slice()))
-                .unwrap();
-            f.inst.do_step(i as f64 * H, H).unwrap();
+            f.set_tau_and_step(black_box(&rec.tau[i]));
             f.inst.get_real(&scattered, &mut f.out).unwrap();
             f.out[0]
         },

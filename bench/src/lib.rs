@@ -257,14 +257,20 @@ impl<'a> FmuPlant<'a> {
         })
     }
 
+    /// `fmi2SetReal(tau)` and `fmi2DoStep` from the instance's time, without reading outputs.
     #[inline]
-    pub fn step(&mut self, tau: &Vector5) -> &[f64; 20] {
+    pub fn set_tau_and_step(&mut self, tau: &Vector5) {
         let t = self.k as f64 * self.h;
         self.inst
             .set_real(&PLANT_TAU, tau.as_slice())
             .expect("set tau");
         self.inst.do_step(t, self.h).expect("plant step");
         self.k += 1;
+    }
+
+    #[inline]
+    pub fn step(&mut self, tau: &Vector5) -> &[f64; 20] {
+        self.set_tau_and_step(tau);
         self.inst
             .get_real(&PLANT_OUT, &mut self.out)
             .expect("get outputs");
