@@ -15,18 +15,69 @@
 //! not used concurrently from two threads; arrays have at least `nvr` elements; strings
 //! are NUL-terminated; FMU state pointers come from this FMU.
 
-use crate::instance::{DISCARD, Dynamic, ERROR, FATAL, Failure, HostLogger, Instance, OK, Res};
-use crate::machine::{MachineState, allowed};
+use crate::machine::allowed;
 use crate::resource::parse_resource_location;
-use crate::state_blob::{deserialize_state, serialize_state};
 use crate::sys::{
     fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer,
     fmi2Real, fmi2Status, fmi2StatusKind, fmi2String, fmi2Type, fmi2ValueReference,
 };
-use crate::{Fmi2Model, sys};
+use crate::{Fmi2Export as Fmi2Model, sys};
+use fmu_core::state_blob::{FMI2_MAGIC, deserialize_state, serialize_state};
+use fmu_core::{Api, Dynamic, Failure, HostLog, Instance, MachineState, Res, Status, err};
 use std::ffi::{CStr, CString, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr;
+
+const ERROR: fmi2Status = Status::Error as fmi2Status;
+const FATAL: fmi2Status = Status::Fatal as fmi2Status;
+
+/// What the core says and does differently for FMI 2.0.
+static API: Api = Api {
+    version: "FMI 2.0",
+    exit_initialization_mode: "fmi2ExitInitializationMode",
+    do_step: "fmi2DoStep",
+    missing_experiment: Some(
+        "fmi2SetupExperiment has not been called: FMI 2.0 requires it after fmi2Instantiate (or \
+         fmi2Reset) and before fmi2EnterInitializationMode, to set the start time",
+    ),
+    after_discard: MachineState::StepFailed,
+    state_magic: FMI2_MAGIC,
+    always_log_warnings: true,
+    vr_label: |_, _, vr| format!("vr {vr}"),
+};
+
+/// The host's fmi2CallbackLogger and environment pointer.
+#[derive(Clone, Copy)]
+struct HostLogger {
+    logger: sys::fmi2CallbackLogger,
+    env: sys::fmi2ComponentEnvironment,
+}
+
+// SAFETY: `env` is an opaque pointer owned by the host that this layer never dereferences;
+// it is only passed back to the host's logger. FMI 2.0 lets a master call an instance from
+// any thread (one at a time), so moving it with the instance is what the host expects.
+unsafe impl Send for HostLogger {}
+
+impl HostLog for HostLogger {
+    /// Calls the host logger with `"%s"` and `msg` (never with `msg` as the format).
+    fn log(&self, instance: &CStr, status: Status, category: &CStr, msg: &str) {
+        let Some(f) = self.logger else { return };
+        let msg = CString::new(msg.replace('\0', "\\0")).unwrap_or_default();
+        // SAFETY: `f` is the host's fmi2CallbackLogger; every pointer passed is a valid
+        // NUL-terminated string that outlives the call, and the format "%s" consumes exactly
+        // the one `const char*` argument that follows it.
+        unsafe {
+            f(
+                self.env,
+                instance.as_ptr(),
+                status as fmi2Status,
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                msg.as_ptr(),
+            )
+        }
+    }
+}
 
 /// Compile-time proof that an instance can move between threads.
 #[allow(dead_code)]
@@ -67,7 +118,7 @@ unsafe fn with_instance<M: Fmi2Model>(
             return illegal_call_sequence(inst, func);
         }
         match f(inst) {
-            Ok(s) => s,
+            Ok(s) => s as fmi2Status,
             Err(e) => report_failure(inst, func, e),
         }
     }));
@@ -79,7 +130,10 @@ unsafe fn with_instance<M: Fmi2Model>(
                 // SAFETY: as above; the closure that panicked no longer borrows the instance.
                 let inst = unsafe { &mut *p };
                 inst.d.machine = MachineState::Fatal;
-                inst.log_status(FATAL, &format!("{func}: internal error (panic): {msg}"));
+                inst.log_status(
+                    Status::Fatal,
+                    &format!("{func}: internal error (panic): {msg}"),
+                );
             }));
             FATAL
         }
@@ -93,7 +147,7 @@ unsafe fn with_instance<M: Fmi2Model>(
 #[inline(never)]
 fn illegal_call_sequence<M: Fmi2Model>(inst: &Instance<M>, func: &str) -> fmi2Status {
     inst.log_status(
-        ERROR,
+        Status::Error,
         &format!("{func}: illegal call sequence (state {:?})", inst.machine()),
     );
     ERROR
@@ -104,12 +158,12 @@ fn illegal_call_sequence<M: Fmi2Model>(inst: &Instance<M>, func: &str) -> fmi2St
 fn report_failure<M: Fmi2Model>(inst: &Instance<M>, func: &str, e: Failure) -> fmi2Status {
     match e {
         Failure::Error(m) => {
-            inst.log_status(ERROR, &format!("{func}: {m}"));
+            inst.log_status(Status::Error, &format!("{func}: {m}"));
             ERROR
         }
         Failure::Discard(m) => {
-            inst.log_status(DISCARD, &format!("{func}: {m}"));
-            DISCARD
+            inst.log_status(Status::Discard, &format!("{func}: {m}"));
+            Status::Discard as fmi2Status
         }
     }
 }
@@ -235,7 +289,7 @@ pub unsafe fn instantiate<M: Fmi2Model>(
         let fail = |msg: String| {
             host.log(
                 &name,
-                ERROR,
+                Status::Error,
                 c"logStatusError",
                 &format!("fmi2Instantiate: {msg}"),
             );
@@ -244,14 +298,13 @@ pub unsafe fn instantiate<M: Fmi2Model>(
         if name.is_empty() {
             return fail("the instance name is NULL or empty".into());
         }
-        let desc = M::description();
+        let ours = M::fmi2_xml().guid();
         match cstr(guid) {
             None => return fail("the GUID is NULL".into()),
-            Some(g) if g.as_bytes() != desc.guid().as_bytes() => {
+            Some(g) if g.as_bytes() != ours.as_bytes() => {
                 return fail(format!(
-                    "GUID mismatch: the host passed {} but this binary implements {} (model description and binary out of sync?)",
+                    "GUID mismatch: the host passed {} but this binary implements {ours} (model description and binary out of sync?)",
                     g.to_string_lossy(),
-                    desc.guid()
                 ));
             }
             _ => {}
@@ -263,7 +316,13 @@ pub unsafe fn instantiate<M: Fmi2Model>(
         }
         let resources =
             cstr(resource_location).and_then(|s| parse_resource_location(&s.to_string_lossy()));
-        let inst = Box::new(Instance::<M>::new(name, host, logging_on != 0, resources));
+        let inst = Box::new(Instance::<M>::new(
+            &API,
+            name,
+            Box::new(host),
+            logging_on != 0,
+            resources,
+        ));
         Box::into_raw(inst).cast()
     }));
     r.unwrap_or(ptr::null_mut())
@@ -404,7 +463,7 @@ pub unsafe fn get_string<M: Fmi2Model>(
                 for (o, s) in out.iter_mut().zip(strings) {
                     *o = s.as_ptr();
                 }
-                Ok(OK)
+                Ok(Status::Ok)
             },
         )
     }
@@ -502,7 +561,7 @@ pub unsafe fn get_fmu_state<M: Fmi2Model>(
                     // SAFETY: a non-NULL state was created by this FMU (contract).
                     i.snapshot_into(&mut *existing);
                 }
-                Ok(OK)
+                Ok(Status::Ok)
             },
         )
     }
@@ -556,7 +615,7 @@ pub unsafe fn free_fmu_state<M: Fmi2Model>(
                     drop(Box::from_raw(p));
                     *state = ptr::null_mut();
                 }
-                Ok(OK)
+                Ok(Status::Ok)
             },
         )
     }
@@ -582,8 +641,8 @@ pub unsafe fn serialized_fmu_state_size<M: Fmi2Model>(
                     return Err(Failure::Error("NULL FMUstate or size pointer".into()));
                 }
                 let d = &*state.cast::<Dynamic<M::State>>();
-                *size = serialize_state(M::description().guid(), d)?.len();
-                Ok(OK)
+                *size = serialize_state(FMI2_MAGIC, M::fmi2_xml().guid(), d)?.len();
+                Ok(Status::Ok)
             },
         )
     }
@@ -612,7 +671,7 @@ pub unsafe fn serialize_fmu_state<M: Fmi2Model>(
                 }
                 // SAFETY: a non-NULL FMU state was created by this FMU (contract).
                 let d = &*state.cast::<Dynamic<M::State>>();
-                let bytes = serialize_state(M::description().guid(), d)?;
+                let bytes = serialize_state(FMI2_MAGIC, M::fmi2_xml().guid(), d)?;
                 if bytes.len() > size {
                     return Err(Failure::Error(format!(
                         "buffer of {size} bytes is too small: {} needed (use fmi2SerializedFMUstateSize)",
@@ -621,7 +680,7 @@ pub unsafe fn serialize_fmu_state<M: Fmi2Model>(
                 }
                 // SAFETY: `buf` has `size >= bytes.len()` writable bytes (contract + check above).
                 ptr::copy_nonoverlapping(bytes.as_ptr(), buf.cast::<u8>(), bytes.len());
-                Ok(OK)
+                Ok(Status::Ok)
             },
         )
     }
@@ -651,7 +710,8 @@ pub unsafe fn deserialize_fmu_state<M: Fmi2Model>(
                 let Some(bytes) = slice(buf.cast::<u8>(), size) else {
                     return Err(Failure::Error("NULL serializedState with size > 0".into()));
                 };
-                let d: Dynamic<M::State> = deserialize_state(M::description(), bytes)?;
+                let d: Dynamic<M::State> =
+                    deserialize_state(FMI2_MAGIC, M::fmi2_xml().guid(), M::description(), bytes)?;
                 // SAFETY: `state` is non-NULL; a non-NULL `*state` was created by this FMU.
                 let existing = (*state).cast::<Dynamic<M::State>>();
                 if existing.is_null() {
@@ -659,7 +719,7 @@ pub unsafe fn deserialize_fmu_state<M: Fmi2Model>(
                 } else {
                     *existing = d;
                 }
-                Ok(OK)
+                Ok(Status::Ok)
             },
         )
     }
@@ -757,13 +817,13 @@ pub unsafe fn cancel_step<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
             c,
             "fmi2CancelStep",
             const { allowed::of("fmi2CancelStep") },
-            |_| Ok(OK),
+            |_| Ok(Status::Ok),
         )
     }
 }
 
 macro_rules! status_fn {
-    ($(#[$m:meta])* $fn:ident, $name:literal, $t:ty, $method:ident, $conv:expr) => {
+    ($(#[$m:meta])* $fn:ident, $name:literal, $t:ty, $get:expr) => {
         $(#[$m])*
         ///
         /// # Safety
@@ -779,9 +839,9 @@ macro_rules! status_fn {
                     if value.is_null() {
                         return Err(Failure::Error("NULL value pointer".into()));
                     }
-                    let v = i.$method(kind)?;
-                    *value = $conv(v);
-                    Ok(OK)
+                    let get: fn(&Instance<M>, fmi2StatusKind) -> Result<$t, Failure> = $get;
+                    *value = get(i, kind)?;
+                    Ok(Status::Ok)
                 })
             }
         }
@@ -789,15 +849,28 @@ macro_rules! status_fn {
 }
 
 status_fn!(
-    /// `fmi2GetStatus`: `fmi2DoStepStatus` is `fmi2Discard` after a discarded step.
-    get_status, "fmi2GetStatus", fmi2Status, get_status, |v| v);
+/// `fmi2GetStatus`: `fmi2DoStepStatus` is `fmi2Discard` after a discarded step.
+get_status, "fmi2GetStatus", fmi2Status, |i, kind| match kind {
+    sys::fmi2StatusKind_fmi2DoStepStatus if i.machine() == MachineState::StepFailed => {
+        Ok(Status::Discard as fmi2Status)
+    }
+    sys::fmi2StatusKind_fmi2DoStepStatus => err(
+        "fmi2DoStepStatus: no asynchronous step is pending (this FMU never returns fmi2Pending)".into(),
+    ),
+    _ => err(format!("status kind {kind} is not supported for fmi2Status values")),
+});
 status_fn!(
-    /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime`.
-    get_real_status, "fmi2GetRealStatus", fmi2Real, get_real_status, |v| v);
+/// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime`.
+get_real_status, "fmi2GetRealStatus", fmi2Real, |i, kind| match kind {
+    sys::fmi2StatusKind_fmi2LastSuccessfulTime => Ok(i.d.last_successful_time),
+    _ => err(format!("status kind {kind} is not supported for fmi2Real values")),
+});
 status_fn!(
-    /// `fmi2GetBooleanStatus`: `fmi2Terminated` (true after a discarded step).
-    get_boolean_status, "fmi2GetBooleanStatus", fmi2Boolean, get_boolean_status,
-    |v: bool| v as fmi2Boolean);
+/// `fmi2GetBooleanStatus`: `fmi2Terminated` (true after a discarded step).
+get_boolean_status, "fmi2GetBooleanStatus", fmi2Boolean, |i, kind| match kind {
+    sys::fmi2StatusKind_fmi2Terminated => Ok(i.d.terminated as fmi2Boolean),
+    _ => err(format!("status kind {kind} is not supported for fmi2Boolean values")),
+});
 
 /// `fmi2GetIntegerStatus`: no Integer status kind is defined for this FMU.
 ///

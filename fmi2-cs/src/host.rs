@@ -5,7 +5,7 @@
 //! ```
 //! # #[cfg(feature = "host")] {
 //! use fmi2_cs::host::{HostInstance, OK};
-//! # use fmi2_cs::{Fmi2Model, ModelDescription, RealVar, StepError, Values};
+//! # use fmi2_cs::fmu_core::{Model, ModelDescription, RealVar, StepError, Values};
 //! # use std::sync::LazyLock;
 //! # static D: LazyLock<ModelDescription> = LazyLock::new(|| {
 //! #     ModelDescription::builder("m", "m").author("a").version("1")
@@ -14,7 +14,7 @@
 //! #         .default_experiment(0.0, 1.0, 0.1).build()
 //! # });
 //! # struct M;
-//! # impl Fmi2Model for M {
+//! # impl Model for M {
 //! #     type State = ();
 //! #     fn description() -> &'static ModelDescription { &D }
 //! #     fn initialize(_: &Values, _: f64) -> Result<(), String> { Ok(()) }
@@ -22,6 +22,7 @@
 //! #         v.set_real(1, 2.0 * v.real(0)); Ok(()) }
 //! #     fn do_step(_: &mut (), _: &Values, _: f64, _: f64) -> Result<(), StepError> { Ok(()) }
 //! # }
+//! # fmi2_cs::export_fmi2_cs!(M);
 //! let mut i = HostInstance::<M>::instantiate("m1", false).unwrap();
 //! assert_eq!(i.setup_experiment(0.0, None), OK);
 //! assert_eq!(i.enter_initialization_mode(), OK);
@@ -40,7 +41,7 @@
 //! per thread, for "this call does not allocate" tests.
 
 use crate::sys::{self, fmi2Boolean, fmi2CallbackFunctions, fmi2Component, fmi2Status};
-use crate::{Fmi2Model, abi};
+use crate::{Fmi2Export as Fmi2Model, abi};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::ffi::CString;
@@ -79,7 +80,7 @@ impl<M: Fmi2Model> HostInstance<M> {
     /// `fmi2Instantiate` (co-simulation, `M`'s GUID); `None` if it returned NULL.
     pub fn instantiate(name: &str, logging_on: bool) -> Option<Self> {
         let name = CString::new(name).ok()?;
-        let guid = CString::new(M::description().guid()).ok()?;
+        let guid = CString::new(M::fmi2_xml().guid()).ok()?;
         let callbacks = Box::new(fmi2CallbackFunctions {
             logger: Some(sys::logger::callback_logger_handler),
             allocateMemory: None,

@@ -1,56 +1,17 @@
-//! # fmi2-cs: a generic FMI 2.0 Co-Simulation export layer
+//! # fmi2-cs: the FMI 2.0 Co-Simulation front end
 //!
-//! This crate owns every `extern "C"` function of an FMU. An FMU crate supplies only a
-//! variable table (a [`ModelDescription`]) and a model (an implementation of [`Fmi2Model`]),
-//! then calls [`export_fmi2_cs!`] once. No `unsafe` is needed in the FMU crate.
+//! This crate owns every `extern "C"` fmi2* function of an FMU and its FMI 2.0
+//! modelDescription.xml ([`ModelXml`]); everything else (variables and their checks, the state
+//! machine's semantics, logging, FMU state) is the version-neutral `fmu_core`. An FMU crate
+//! implements [`fmu_core::Model`] and calls [`export_fmi2_cs!`] once (see the `fmu_core` docs);
+//! no `unsafe` is needed in the FMU crate. Its build.rs hides the symbols of static libraries
+//! (e.g. fmi-sys's `callback_log`), so that `nm -D --defined-only` shows only fmi* functions:
+//! `println!("cargo:rustc-cdylib-link-arg=-Wl,--exclude-libs,ALL");`
 //!
-//! ## Writing an FMU crate
-//!
-//! ```no_run
-//! // Cargo.toml: [lib] crate-type = ["cdylib", "rlib"]; dependency fmi2-cs, serde.
-//! // build.rs (hides the non-fmi2 symbols of the static libraries, e.g. fmi-sys's
-//! // `callback_log`, so that `nm -D --defined-only` shows only fmi2*):
-//! //     fn main() { println!("cargo:rustc-cdylib-link-arg=-Wl,--exclude-libs,ALL"); }
-//! use fmi2_cs::{Fmi2Model, ModelDescription, RealVar, StepError, Values};
-//! use std::sync::LazyLock;
-//!
-//! // value references, dense per type from 0
-//! const U: u32 = 0; const Y: u32 = 1; const T: u32 = 2;
-//!
-//! static DESC: LazyLock<ModelDescription> = LazyLock::new(|| {
-//!     ModelDescription::builder("lag", "first-order lag")
-//!         .author("me").version("1.0")
-//!         .real(RealVar::input("u", U, "input").unit("N").start(0.0))
-//!         .real(RealVar::output("y", Y, "lagged input").unit("N").depends_on(&[]))
-//!         .real(RealVar::parameter("T", T, "time constant").unit("s").start(1.0).positive())
-//!         .default_experiment(0.0, 10.0, 0.01)
-//!         .build() // panics with a clear message if the table is wrong
-//! });
-//!
-//! pub struct Lag;
-//! impl Fmi2Model for Lag {
-//!     type State = f64; // plain data
-//!     fn description() -> &'static ModelDescription { &DESC }
-//!     fn initialize(v: &Values, _t0: f64) -> Result<f64, String> { Ok(v.real(U)) }
-//!     fn update_outputs(x: &f64, v: &mut Values, _t: f64) -> Result<(), String> {
-//!         v.set_real(Y, *x);
-//!         Ok(())
-//!     }
-//!     fn do_step(x: &mut f64, v: &Values, _t: f64, h: f64) -> Result<(), StepError> {
-//!         *x += h / v.real(T) * (v.real(U) - *x);
-//!         Ok(())
-//!     }
-//! }
-//! fmi2_cs::export_fmi2_cs!(Lag);
-//!
-//! #[test]
-//! fn table_is_valid() { let _ = Lag::description(); }
-//! ```
-//!
-//! The modelDescription.xml is [`ModelDescription::to_xml`] (write it from a small binary of
-//! the FMU crate); its GUID ([`ModelDescription::guid`]) is a UUID v5 of the XML content and
-//! `fmi2Instantiate` compares the host's GUID with it, so the binary and the XML can never
-//! disagree silently.
+//! The modelDescription.xml is [`ModelXml::xml`] (write it from a small binary of the FMU
+//! crate with [`write_fmu_files`]); its GUID ([`ModelXml::guid`]) is a UUID v5 of the XML
+//! content and `fmi2Instantiate` compares the host's GUID with it, so the binary and the XML
+//! can never disagree silently.
 //!
 //! ## Behaviour (FMI 2.0 CS)
 //!
@@ -94,16 +55,16 @@
 //!   `currentCommunicationPoint` equal to the instance time up to the rounding of a master's
 //!   time arithmetic (`16 eps max(|time|, |t0|)`, and less than half the last step, so a
 //!   repeated or earlier point is refused at any scale; `instance::point_slack`), and not
-//!   stepping past a defined stopTime. The model's [`Fmi2Model::check_step`] then refuses
+//!   stepping past a defined stopTime. The model's [`fmu_core::Model::check_step`] then refuses
 //!   (argument error) or warns about `h`. On success the instance time is `t + h`.
 //! * **Lazy outputs**: a set of an input/parameter, a step or a state restore marks the
 //!   outputs dirty; the next get of an output recomputes them once (in initialization mode
 //!   through `initialize` into a scratch state that is not committed). Gets of inputs and
 //!   parameters return the stored value. A get never hands out NaN/inf: a non-finite value
 //!   among those requested is fmi2Error naming the output and the model's reason, while the
-//!   outputs that could be computed stay readable (see [`Fmi2Model::update_outputs`]).
-//! * **Warnings**: [`Fmi2Model::init_warnings`] at `fmi2ExitInitializationMode` and
-//!   [`Fmi2Model::check_step`] warnings are logged with `fmi2Warning` (category
+//!   outputs that could be computed stay readable (see [`fmu_core::Model::update_outputs`]).
+//! * **Warnings**: [`fmu_core::Model::init_warnings`] at `fmi2ExitInitializationMode` and
+//!   [`fmu_core::Model::check_step`] warnings are logged with `fmi2Warning` (category
 //!   `logStatusWarning`, always on) and make the call return `fmi2Warning`.
 //! * **Fast paths**: a `fmi2SetReal` / `fmi2GetReal` whose value references form one run
 //!   of consecutive vrs (hosts pass vectors in order) is checked with prefix counts (is an
@@ -113,7 +74,7 @@
 //! * **Steps are transactional**: a failed step leaves the model state as it was before
 //!   it (the layer steps the state in place after backing it up, and restores the backup on
 //!   failure; a model whose `do_step` is itself transactional can declare
-//!   `Fmi2Model::STEP_LEAVES_STATE_ON_ERROR` and skip the copy). The success paths of `fmi2SetReal`, `fmi2GetReal` and `fmi2DoStep` do
+//!   `fmu_core::Model::STEP_LEAVES_STATE_ON_ERROR` and skip the copy). The success paths of `fmi2SetReal`, `fmi2GetReal` and `fmi2DoStep` do
 //!   not allocate when logging is off (tested with a counting allocator).
 //! * **Logging**: categories `logEvents`, `logStatusWarning`, `logStatusDiscard`,
 //!   `logStatusError`, `logStatusFatal`, `logAll` plus the model's. Errors, discards and
@@ -133,104 +94,38 @@
 //!   panic comes back as `fmi2Fatal` instead of unwinding into the host.
 
 pub mod abi;
-mod description;
-pub mod generated;
 #[cfg(feature = "host")]
 pub mod host;
-mod instance;
 mod machine;
-mod num;
 mod resource;
-mod run;
-mod state_blob;
-pub mod units;
-mod values;
-mod vector;
+mod xml;
 
 /// The raw FMI 2.0 types and function-pointer types (`fmi_sys::fmi2`), so FMU crates need
 /// no direct fmi-sys dependency.
 pub use fmi_sys::fmi2 as sys;
 
-pub use description::{
-    BooleanVar, Causality, DefaultExperiment, IntegerVar, ModelDescription,
-    ModelDescriptionBuilder, RealVar, STANDARD_LOG_CATEGORIES, StringVar, VarType, Variable,
-};
-pub use instance::PANIC_ON_STEP_INSTANCE_NAME;
-pub use machine::MachineState;
-pub use num::Num;
+pub use fmu_core;
+pub use fmu_core::state_blob::FMI2_MAGIC as STATE_MAGIC;
+pub use fmu_core::{STATE_FORMAT_VERSION, Status};
 pub use resource::parse_resource_location;
-pub use state_blob::{STATE_FORMAT_VERSION, STATE_MAGIC};
-pub use units::BaseUnit;
-pub use values::Values;
+pub use xml::ModelXml;
 
-/// A model that the layer exports as an FMI 2.0 Co-Simulation FMU.
-pub trait Fmi2Model: Sized + 'static {
-    /// Internal (non-variable) state captured by `fmi2GetFMUstate`: plain data, no heap needed.
-    type State: Clone + serde::Serialize + serde::de::DeserializeOwned + Send + 'static;
-    /// The static interface (built once, e.g. in a `std::sync::LazyLock` in the FMU crate).
-    fn description() -> &'static ModelDescription;
-    /// Build the internal state from the current parameter and input values at `start_time`.
-    /// Called at `fmi2ExitInitializationMode`, and lazily in initialization mode when an
-    /// output is read (so outputs are right there). Cross-variable checks go here
-    /// (`Err` => `fmi2Error` + log; the instance stays in initialization mode).
-    fn initialize(values: &Values, start_time: f64) -> Result<Self::State, String>;
-    /// Write every output into `values` from the state and the current inputs at `time`
-    /// (direct feedthrough). Called lazily by the layer when an output is read after an
-    /// input changed, a step, or a state restore. Must not allocate on success.
-    ///
-    /// `Err(reason)` means that some outputs could not be computed: the model must have
-    /// written NaN (or whatever non-finite value it got) into each of them and valid values
-    /// into the others. Outputs that do not depend on the offending input stay readable; a get
-    /// of a non-finite output is refused with `fmi2Error` naming it and giving `reason`.
-    fn update_outputs(state: &Self::State, values: &mut Values, time: f64) -> Result<(), String>;
-    /// Checks the arguments of a step before anything is computed (called after the layer's
-    /// own checks of `t` and `h`, with the committed state). [`StepCheck::Reject`] is an
-    /// argument error: `fmi2Error`, nothing changes, the master may retry with another `h`.
-    /// [`StepCheck::Warn`] lets the step run and makes it return `fmi2Warning` (the layer
-    /// logs the message when it differs from the last one it logged). Must not allocate when
-    /// it accepts.
-    fn check_step(_state: &Self::State, _values: &Values, _h: f64) -> StepCheck {
-        StepCheck::Accept
-    }
-    /// Warnings about the configuration that [`Self::initialize`] accepted (a tuning known to
-    /// fail, say): each is logged with `fmi2Warning` at `fmi2ExitInitializationMode`, which
-    /// then returns `fmi2Warning`.
-    fn init_warnings(_state: &Self::State) -> Vec<String> {
-        Vec::new()
-    }
-    /// Advance the internal state over `[t, t + h]` with the inputs held. Must not allocate.
-    /// On `Err` the layer discards the changes: it backs the state up before the step and
-    /// restores it on failure (unless [`Self::STEP_LEAVES_STATE_ON_ERROR`] is `true`).
-    fn do_step(state: &mut Self::State, values: &Values, t: f64, h: f64) -> Result<(), StepError>;
-    /// `true` promises that [`Self::do_step`] is itself transactional: when it returns `Err`,
-    /// `state` is exactly what it was before the call (e.g. the model computes into locals
-    /// and commits only on success). The layer then steps the state in place without the
-    /// per-step backup copy. Debug builds still take the backup and check the promise on
-    /// every failed step (a broken promise panics, i.e. `fmi2Fatal`); release builds trust
-    /// it. Default `false`: the layer backs the state up (one copy per step), which is
-    /// always correct.
-    const STEP_LEAVES_STATE_ON_ERROR: bool = false;
+/// The test hook's instance name (see the crate docs).
+pub const PANIC_ON_STEP_INSTANCE_NAME: &str = fmu_core::PANIC_ON_STEP_INSTANCE_NAME;
+
+/// A model exported through this front end: [`export_fmi2_cs!`] implements it, caching the
+/// rendered model description.
+pub trait Fmi2Export: fmu_core::Model {
+    /// The FMI 2.0 model description and GUID of this model (rendered once).
+    fn fmi2_xml() -> &'static ModelXml;
 }
 
-/// What [`Fmi2Model::check_step`] says of a step's arguments.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub enum StepCheck {
-    /// Take the step.
-    Accept,
-    /// Take the step and return `fmi2Warning` with this message.
-    Warn(String),
-    /// Refuse it with `fmi2Error` and this message; nothing changes.
-    Reject(String),
-}
-
-/// Why a step failed.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub enum StepError {
-    /// The model cannot represent the state (e.g. pitch at ±90°): `fmi2Discard`, the
-    /// instance goes to StepFailed and keeps its last good state and outputs.
-    Discard(String),
-    /// Anything else: `fmi2Error`, the instance goes to the Error state.
-    Error(String),
+/// Writes the FMI 2.0 `modelDescription.xml` and `documentation/index.html` of `M` into
+/// `dir` (the FMU crate's describe binary calls it; `scripts/build-fmus` packs them).
+pub fn write_fmu_files<M: Fmi2Export>(dir: &std::path::Path) -> std::io::Result<()> {
+    let x = M::fmi2_xml();
+    let html = M::description().to_html("FMI 2.0", "GUID", x.guid());
+    fmu_core::generated::write_fmu_files(x.xml(), &html, dir)
 }
 
 /// Expands to the 34 FMI 2.0 Co-Simulation functions for model type `$model`, each a
@@ -239,6 +134,14 @@ pub enum StepError {
 #[macro_export]
 macro_rules! export_fmi2_cs {
     ($model:ty) => {
+        impl $crate::Fmi2Export for $model {
+            fn fmi2_xml() -> &'static $crate::ModelXml {
+                static XML: ::std::sync::LazyLock<$crate::ModelXml> = ::std::sync::LazyLock::new(|| {
+                    $crate::ModelXml::new(<$model as $crate::fmu_core::Model>::description())
+                });
+                &XML
+            }
+        }
         $crate::__fmi2_fn!(unsafe fmi2GetTypesPlatform / fmi2GetTypesPlatformTYPE() -> *const ::std::ffi::c_char;
             $crate::abi::get_types_platform());
         $crate::__fmi2_fn!(unsafe fmi2GetVersion / fmi2GetVersionTYPE() -> *const ::std::ffi::c_char;

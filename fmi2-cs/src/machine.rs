@@ -1,45 +1,10 @@
-//! The FMI 2.0 co-simulation state machine: its states and which function each allows.
-
-use serde::{Deserialize, Serialize};
-
-/// The states of the FMI 2.0 co-simulation state machine (section 4.2.4).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum MachineState {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    /// Never entered: this layer never returns `fmi2Pending`.
-    StepCanceled,
-    Terminated,
-    Error,
-    Fatal,
-}
-
-impl MachineState {
-    pub(crate) const COUNT: usize = 8;
-    /// Every state, in discriminant order (`ALL[s as usize] == s`).
-    pub(crate) const ALL: [MachineState; Self::COUNT] = [
-        MachineState::Instantiated,
-        MachineState::InitializationMode,
-        MachineState::StepComplete,
-        MachineState::StepFailed,
-        MachineState::StepCanceled,
-        MachineState::Terminated,
-        MachineState::Error,
-        MachineState::Fatal,
-    ];
-
-    pub(crate) const fn bit(self) -> u16 {
-        1 << self as u16
-    }
-}
+//! The FMI 2.0 co-simulation state table: which function each core state allows.
 
 /// Sets of states in which a function may be called: the co-simulation state table of the
 /// FMI 2.0 standard (section 4.2.4, "State Machine of Calling Sequence from Master to
 /// Slave"), with two deliberate extensions for memory release (see [`TABLE`]).
 pub(crate) mod allowed {
-    use super::MachineState::*;
+    use fmu_core::MachineState::*;
     pub const NONE: u16 = 0;
     /// Every state but Fatal (the standard's mask of fmi2FreeInstance, fmi2Reset,
     /// fmi2SetDebugLogging and the six FMU-state functions; StepInProgress is never entered).
@@ -140,8 +105,8 @@ pub(crate) mod allowed {
 
 #[cfg(test)]
 mod tests {
-    use super::MachineState::{self, *};
     use super::allowed;
+    use fmu_core::MachineState::{self, *};
 
     /// The FMI 2.0 co-simulation state table (section 4.2.4), transcribed independently of
     /// [`allowed::TABLE`]. Columns: instantiated, initializationMode, stepComplete,

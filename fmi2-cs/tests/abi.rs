@@ -311,7 +311,7 @@ fn constants_are_readable_and_never_settable() {
     assert_eq!(f.step(0.0, 0.1), OK);
     assert_eq!(f.real(G), 9.80665);
     // The XML declares it as a local constant with its value.
-    let xml = <Toy as fmi2_cs::Fmi2Model>::description().to_xml();
+    let xml = <Toy as fmi2_cs::Fmi2Export>::fmi2_xml().xml();
     assert!(
         xml.contains(r#"name="g" valueReference="7""#)
             && xml.contains(r#"causality="local" variability="constant" initial="exact""#),

@@ -2,18 +2,17 @@
 //! GUID, documentation outputs.
 
 mod support;
-use fmi2_cs::Fmi2Model;
+use fmi2_cs::{Fmi2Export, ModelXml};
+use fmu_core::Model;
 use std::str::FromStr;
 use support::*;
 
 #[test]
 fn toy_xml_parses_with_fmi_schema() {
-    let md = Toy::description();
-    let xml = md.to_xml();
+    let md = Toy::fmi2_xml();
+    let xml = md.xml();
     if let Ok(dir) = std::env::var("FMI2CS_WRITE_TOY") {
-        std::fs::create_dir_all(&dir).unwrap();
-        std::fs::write(format!("{dir}/modelDescription.xml"), xml).unwrap();
-        std::fs::write(format!("{dir}/index.html"), md.to_html()).unwrap();
+        fmi2_cs::write_fmu_files::<Toy>(dir.as_ref()).unwrap();
     }
     let parsed = fmi_schema::fmi2::Fmi2ModelDescription::from_str(xml)
         .unwrap_or_else(|e| panic!("{e:?}\n{xml}"));
@@ -27,7 +26,7 @@ fn toy_xml_parses_with_fmi_schema() {
 
 #[test]
 fn xsd_element_order_and_content() {
-    let xml = Toy::description().to_xml();
+    let xml = Toy::fmi2_xml().xml();
     assert!(xml.starts_with("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription "));
     let order = [
         "<CoSimulation ",
@@ -96,33 +95,39 @@ fn xsd_element_order_and_content() {
 
 #[test]
 fn guid_is_content_derived_and_reproducible() {
-    let md = Toy::description();
+    let md = Toy::fmi2_xml();
     let g = md.guid();
     assert_eq!(g.len(), 38);
     assert!(g.starts_with('{') && g.ends_with('}'));
-    assert!(md.to_xml().contains(&format!("guid=\"{g}\"")));
-    let a = fmi2_cs::ModelDescription::builder("m", "d")
-        .real(fmi2_cs::RealVar::input("u", 0, "in").start(0.0))
-        .build();
-    let b = fmi2_cs::ModelDescription::builder("m", "d")
-        .real(fmi2_cs::RealVar::input("u", 0, "in").start(0.0))
-        .build();
-    let c = fmi2_cs::ModelDescription::builder("m", "d")
-        .real(fmi2_cs::RealVar::input("u", 0, "in").start(1.0))
-        .build();
+    assert!(md.xml().contains(&format!("guid=\"{g}\"")));
+    let a = ModelXml::new(
+        &fmu_core::ModelDescription::builder("m", "d")
+            .real(fmu_core::RealVar::input("u", 0, "in").start(0.0))
+            .build(),
+    );
+    let b = ModelXml::new(
+        &fmu_core::ModelDescription::builder("m", "d")
+            .real(fmu_core::RealVar::input("u", 0, "in").start(0.0))
+            .build(),
+    );
+    let c = ModelXml::new(
+        &fmu_core::ModelDescription::builder("m", "d")
+            .real(fmu_core::RealVar::input("u", 0, "in").start(1.0))
+            .build(),
+    );
     assert_eq!(a.guid(), b.guid());
-    assert_eq!(a.to_xml(), b.to_xml());
+    assert_eq!(a.xml(), b.xml());
     assert_ne!(a.guid(), c.guid());
     // a model with no outputs and no units has no empty lists
-    assert!(!a.to_xml().contains("<UnitDefinitions"));
-    assert!(!a.to_xml().contains("<Outputs"));
-    fmi_schema::fmi2::Fmi2ModelDescription::from_str(a.to_xml()).unwrap();
+    assert!(!a.xml().contains("<UnitDefinitions"));
+    assert!(!a.xml().contains("<Outputs"));
+    fmi_schema::fmi2::Fmi2ModelDescription::from_str(a.xml()).unwrap();
 }
 
 #[test]
 fn documentation() {
     let md = Toy::description();
-    let html = md.to_html();
+    let html = md.to_html("FMI 2.0", "GUID", Toy::fmi2_xml().guid());
     assert!(html.contains("<td><code>T</code></td><td>parameter</td><td>Real</td><td>s</td><td>1.0</td><td>&gt; 0</td><td></td><td>Time constant (&gt; 0)</td>"), "{html}");
     assert!(html.contains("logToy"));
     let mdt = md.to_markdown_table();
@@ -137,14 +142,14 @@ fn documentation() {
     );
 }
 
-fn build_panics(f: impl FnOnce() -> fmi2_cs::ModelDescription + std::panic::UnwindSafe) -> String {
+fn build_panics(f: impl FnOnce() -> fmu_core::ModelDescription + std::panic::UnwindSafe) -> String {
     let e = std::panic::catch_unwind(f).expect_err("build() should panic");
     e.downcast_ref::<String>().cloned().unwrap_or_default()
 }
 
 #[test]
 fn builder_validation() {
-    use fmi2_cs::{IntegerVar, ModelDescription as M, RealVar as R};
+    use fmu_core::{IntegerVar, ModelDescription as M, RealVar as R};
     let msg = build_panics(|| {
         M::builder("m", "d")
             .real(R::input("u", 1, "x").start(0.0))

@@ -5,9 +5,9 @@
 
 use std::sync::LazyLock;
 
-use fmi2_cs::{
-    BaseUnit, BooleanVar, Fmi2Model, IntegerVar, ModelDescription, Num, RealVar, StepCheck,
-    StepError, Values,
+use fmu_core::{
+    BaseUnit, BooleanVar, IntegerVar, Model, ModelDescription, Num, RealVar, StepCheck, StepError,
+    Values,
 };
 use serde::{Deserialize, Serialize};
 use uuv::control::{
@@ -267,7 +267,7 @@ impl UuvController {
     }
 }
 
-impl Fmi2Model for UuvController {
+impl Model for UuvController {
     type State = ControllerFmuState;
 
     /// `Controller::advance` checks everything before it writes the state (the FTDSMC
@@ -352,6 +352,7 @@ impl Fmi2Model for UuvController {
 }
 
 fmi2_cs::export_fmi2_cs!(UuvController);
+fmi3_cs::export_fmi3_cs!(UuvController);
 
 #[cfg(test)]
 mod tests {
@@ -362,9 +363,19 @@ mod tests {
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
         let description = UuvController::description();
         let xml = root.join("modelDescription/uuv_controller.xml");
-        fmi2_cs::generated::check_file(&xml, description.to_xml()).unwrap();
+        fmu_core::generated::check_file(
+            &xml,
+            <UuvController as fmi2_cs::Fmi2Export>::fmi2_xml().xml(),
+        )
+        .unwrap();
+        let xml3 = root.join("modelDescription/fmi3/uuv_controller.xml");
+        fmu_core::generated::check_file(
+            &xml3,
+            <UuvController as fmi3_cs::Fmi3Export>::fmi3_xml().xml(),
+        )
+        .unwrap();
         let summary = description.to_markdown_summary();
-        fmi2_cs::generated::check_section(
+        fmu_core::generated::check_section(
             &root.join("README.md"),
             "uuv_controller variables",
             &summary,

@@ -1,5 +1,6 @@
-//! Packs an FMI 2.0 FMU: `modelDescription.xml`, `binaries/linux64/<id>.so` and (optionally)
-//! `documentation/index.html` into a zip with forward-slash paths, deflate compression and
+//! Packs an FMU: `modelDescription.xml`, the binary (`binaries/linux64/<id>.so` for FMI 2.0,
+//! `binaries/x86_64-linux/<id>.so` for FMI 3.0, chosen by the XML's `fmiVersion`) and
+//! (optionally) `documentation/index.html` into a zip with forward-slash paths, deflate compression and
 //! fixed timestamps/permissions, so the same inputs always give the same bytes.
 
 use quick_xml::events::Event;
@@ -31,6 +32,40 @@ impl std::error::Error for PackError {}
 
 fn e(msg: impl Into<String>) -> PackError {
     PackError(msg.into())
+}
+
+/// The `fmiVersion` of a model description's root element.
+pub fn fmi_version(xml: &[u8]) -> Result<String, PackError> {
+    let mut r = quick_xml::Reader::from_reader(xml);
+    let mut buf = Vec::new();
+    loop {
+        match r.read_event_into(&mut buf) {
+            Ok(Event::Start(el) | Event::Empty(el)) => {
+                for a in el.attributes().flatten() {
+                    if a.key.as_ref() == b"fmiVersion" {
+                        let v = a
+                            .unescape_value()
+                            .map_err(|x| e(format!("bad fmiVersion: {x}")))?;
+                        return Ok(v.into_owned());
+                    }
+                }
+                return Err(e("the root element has no fmiVersion"));
+            }
+            Ok(Event::Eof) => return Err(e("the model description is empty")),
+            Err(x) => return Err(e(format!("model description is not well-formed XML: {x}"))),
+            _ => {}
+        }
+        buf.clear();
+    }
+}
+
+/// The binaries folder of an FMI version on this platform (x86_64 Linux).
+pub fn platform_folder(fmi_version: &str) -> Result<&'static str, PackError> {
+    match fmi_version {
+        "2.0" => Ok("linux64"),
+        v if v.starts_with("3.") => Ok("x86_64-linux"),
+        v => Err(e(format!("fmiVersion {v:?} is not supported (2.0 or 3.0)"))),
+    }
 }
 
 /// The `modelIdentifier` of the `<CoSimulation>` element of a model description.
@@ -81,6 +116,7 @@ pub fn write_fmu<W: Write + Seek>(inputs: &FmuInputs<'_>, out: W) -> Result<W, P
             "the model description's CoSimulation modelIdentifier is {xml_id:?}, not {id:?}"
         )));
     }
+    let folder = platform_folder(&fmi_version(inputs.model_description)?)?;
     if !inputs.binary.starts_with(b"\x7fELF") {
         return Err(e("the binary is not an ELF shared library"));
     }
@@ -95,7 +131,7 @@ pub fn write_fmu<W: Write + Seek>(inputs: &FmuInputs<'_>, out: W) -> Result<W, P
         z.write_all(data).map_err(|x| e(format!("zip: {x}")))
     };
     add("modelDescription.xml", inputs.model_description, 0o644)?;
-    add(&format!("binaries/linux64/{id}.so"), inputs.binary, 0o755)?;
+    add(&format!("binaries/{folder}/{id}.so"), inputs.binary, 0o755)?;
     if let Some(doc) = inputs.documentation {
         add("documentation/index.html", doc, 0o644)?;
     }
@@ -187,6 +223,30 @@ mod tests {
         // documentation optional
         let z = zip::ZipArchive::new(Cursor::new(pack("my_model", None).unwrap())).unwrap();
         assert_eq!(z.len(), 2);
+    }
+
+    #[test]
+    fn the_fmi_version_chooses_the_binaries_folder() {
+        let names = |xml: &str| -> Result<Vec<String>, PackError> {
+            let inputs = FmuInputs {
+                model_description: xml.as_bytes(),
+                binary: ELF,
+                identifier: "my_model",
+                documentation: None,
+            };
+            let bytes = write_fmu(&inputs, Cursor::new(Vec::new()))?.into_inner();
+            let mut z = zip::ZipArchive::new(Cursor::new(bytes)).unwrap();
+            Ok((0..z.len())
+                .map(|i| z.by_index(i).unwrap().name().unwrap().into_owned())
+                .collect())
+        };
+        let fmi3 = XML.replace("fmiVersion=\"2.0\"", "fmiVersion=\"3.0\"");
+        assert_eq!(
+            names(&fmi3).unwrap(),
+            ["modelDescription.xml", "binaries/x86_64-linux/my_model.so"]
+        );
+        let fmi1 = XML.replace("fmiVersion=\"2.0\"", "fmiVersion=\"1.0\"");
+        assert!(names(&fmi1).unwrap_err().0.contains("not supported"));
     }
 
     #[test]

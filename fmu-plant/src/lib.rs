@@ -5,9 +5,7 @@
 
 use std::sync::LazyLock;
 
-use fmi2_cs::{
-    BooleanVar, Fmi2Model, ModelDescription, Num, RealVar, StepCheck, StepError, Values,
-};
+use fmu_core::{BooleanVar, Model, ModelDescription, Num, RealVar, StepCheck, StepError, Values};
 use serde::{Deserialize, Serialize};
 use uuv::plant::{NU_MAX_DEFAULT, Plant, PlantConfig, PlantState, Start};
 use uuv::scenario::Disturbance;
@@ -163,7 +161,7 @@ impl UuvPlant {
     }
 }
 
-impl Fmi2Model for UuvPlant {
+impl Model for UuvPlant {
     type State = PlantFmuState;
 
     /// `Plant::step` integrates into a local copy and writes the state only on success.
@@ -251,6 +249,7 @@ fn applied_force_overflow(force: &Vector5) -> String {
 }
 
 fmi2_cs::export_fmi2_cs!(UuvPlant);
+fmi3_cs::export_fmi3_cs!(UuvPlant);
 
 #[cfg(test)]
 mod tests {
@@ -261,10 +260,18 @@ mod tests {
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
         let description = UuvPlant::description();
         let xml = root.join("modelDescription/uuv_plant.xml");
-        fmi2_cs::generated::check_file(&xml, description.to_xml()).unwrap();
-        let summary = description.to_markdown_summary();
-        fmi2_cs::generated::check_section(&root.join("README.md"), "uuv_plant variables", &summary)
+        fmu_core::generated::check_file(&xml, <UuvPlant as fmi2_cs::Fmi2Export>::fmi2_xml().xml())
             .unwrap();
+        let xml3 = root.join("modelDescription/fmi3/uuv_plant.xml");
+        fmu_core::generated::check_file(&xml3, <UuvPlant as fmi3_cs::Fmi3Export>::fmi3_xml().xml())
+            .unwrap();
+        let summary = description.to_markdown_summary();
+        fmu_core::generated::check_section(
+            &root.join("README.md"),
+            "uuv_plant variables",
+            &summary,
+        )
+        .unwrap();
     }
 
     #[test]

@@ -299,13 +299,16 @@ fn a_discarded_step_keeps_the_last_good_state() {
 }
 
 #[test]
-fn every_fmi2_function_resolves_and_only_fmi2_symbols_are_exported() {
+fn every_fmi2_and_fmi3_function_resolves_and_nothing_else_is_exported() {
     for fmu in both() {
         let so = fmu.library_path();
-        // dlopen + dlsym of the 34 names of fmi2Functions.h.
+        // dlopen + dlsym of the 34 names of fmi2Functions.h and the 75 of fmi3Functions.h.
         // SAFETY: loading the FMU's library runs no initializers of consequence (Rust cdylib).
         let lib = unsafe { libloading::Library::new(&so) }.expect("dlopen");
-        for name in FMI2_CS_FUNCTIONS {
+        for name in FMI2_CS_FUNCTIONS
+            .iter()
+            .chain(&uuv_fmu_tests::fmi3::FMI3_FUNCTIONS)
+        {
             // SAFETY: only the address is looked up, not called.
             let sym = unsafe { lib.get::<*const ()>(name.as_bytes()) };
             assert!(sym.is_ok(), "{}: {name} not exported", fmu.id());
@@ -314,7 +317,8 @@ fn every_fmi2_function_resolves_and_only_fmi2_symbols_are_exported() {
         let b = fmu.binding();
         assert!(b.fmi2DoStep.is_ok() && b.fmi2GetStringStatus.is_ok());
 
-        // ELF dynamic symbol table: the defined, global symbols are exactly the 34.
+        // ELF dynamic symbol table: the defined, global symbols are exactly the 34 + 75 (one
+        // library serves the FMI 2.0 and the FMI 3.0 archive).
         let data = std::fs::read(&so).unwrap();
         let elf = object::File::parse(&*data).expect("ELF");
         let mut exported: Vec<String> = elf
@@ -323,13 +327,17 @@ fn every_fmi2_function_resolves_and_only_fmi2_symbols_are_exported() {
             .map(|s| s.name().unwrap().to_owned())
             .collect();
         exported.sort();
-        let mut expected: Vec<String> = FMI2_CS_FUNCTIONS.iter().map(|s| s.to_string()).collect();
+        let mut expected: Vec<String> = FMI2_CS_FUNCTIONS
+            .iter()
+            .chain(&uuv_fmu_tests::fmi3::FMI3_FUNCTIONS)
+            .map(|s| s.to_string())
+            .collect();
         expected.sort();
         assert_eq!(exported, expected, "{}: dynamic symbols", fmu.id());
         for s in elf.dynamic_symbols().filter(|s| !s.is_undefined()) {
             let n = s.name().unwrap();
             assert!(
-                n.is_empty() || n.starts_with("fmi2"),
+                n.is_empty() || n.starts_with("fmi2") || n.starts_with("fmi3"),
                 "{}: defined dynamic symbol {n} (kind {:?})",
                 fmu.id(),
                 s.kind()

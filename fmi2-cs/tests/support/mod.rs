@@ -2,7 +2,7 @@
 //! capturing logger (C, see test_logger.c) and a thin safe wrapper over the C functions.
 #![allow(dead_code, unsafe_code)]
 
-use fmi2_cs::Fmi2Model;
+use fmi2_cs::Fmi2Export;
 use fmi2_cs::sys::*;
 use std::ffi::{CStr, CString, c_char, c_void};
 use std::sync::Mutex;
@@ -99,7 +99,7 @@ pub const ERROR: fmi2Status = fmi2Status_fmi2Error;
 pub const FATAL: fmi2Status = fmi2Status_fmi2Fatal;
 
 pub fn guid() -> CString {
-    CString::new(Toy::description().guid()).unwrap()
+    CString::new(Toy::fmi2_xml().guid()).unwrap()
 }
 
 /// Raw instantiate with the given arguments.

@@ -1,7 +1,7 @@
 //! The toy model used by the tests and the `toy_fmu` example (a cdylib FMU).
 
-use fmi2_cs::{
-    BooleanVar, Fmi2Model, IntegerVar, ModelDescription, RealVar, StepError, StringVar, Values,
+use fmu_core::{
+    BooleanVar, IntegerVar, Model, ModelDescription, RealVar, StepError, StringVar, Values,
 };
 use serde::{Deserialize, Serialize};
 use std::sync::LazyLock;
@@ -87,7 +87,7 @@ pub struct ToyState {
     pub steps: u64,
 }
 
-impl Fmi2Model for Toy {
+impl Model for Toy {
     type State = ToyState;
     fn description() -> &'static ModelDescription {
         &DESC

@@ -1,7 +1,10 @@
-//! Writes the plant FMU's modelDescription.xml and documentation page into a directory.
-use fmi2_cs::Fmi2Model;
+//! Writes the plant FMU's FMI 2.0 and FMI 3.0 modelDescription.xml and documentation page:
+//! `uuv_plant-describe FMI2_DIR FMI3_DIR`.
 
 fn main() -> std::io::Result<()> {
-    let dir = std::env::args().nth(1).unwrap_or_else(|| ".".into());
-    fmi2_cs::generated::write_fmu_files(uuv_plant::UuvPlant::description(), dir.as_ref())
+    let mut args = std::env::args().skip(1);
+    let fmi2 = args.next().unwrap_or_else(|| "fmi2".into());
+    let fmi3 = args.next().unwrap_or_else(|| "fmi3".into());
+    fmi2_cs::write_fmu_files::<uuv_plant::UuvPlant>(fmi2.as_ref())?;
+    fmi3_cs::write_fmu_files::<uuv_plant::UuvPlant>(fmi3.as_ref())
 }

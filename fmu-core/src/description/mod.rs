@@ -1,7 +1,7 @@
 //! The static interface of a model: its variables, log categories and default experiment,
-//! the builder that validates them, and everything generated from them: the fast-path check
-//! tables (`checks`), modelDescription.xml and the GUID (`xml`), the documentation page and
-//! README tables (`docs`).
+//! the builder that validates them, and what the core generates from them: the fast-path
+//! check tables (`checks`), the documentation page and README tables (`docs`). Each front end
+//! renders its own modelDescription.xml (and GUID or instantiation token) from this data.
 
 use crate::units::{self, BaseUnit};
 use crate::values::Values;
@@ -9,7 +9,8 @@ use std::collections::HashSet;
 
 mod checks;
 mod docs;
-mod xml;
+mod vector;
+pub mod xml_common;
 
 pub(crate) use checks::Checks;
 
@@ -31,7 +32,8 @@ pub enum Causality {
 }
 
 impl Causality {
-    fn as_str(self) -> &'static str {
+    /// The FMI `causality` attribute.
+    pub fn as_str(self) -> &'static str {
         match self {
             Causality::Parameter => "parameter",
             Causality::Input => "input",
@@ -60,13 +62,15 @@ impl VarType {
             VarType::String => "String",
         }
     }
-    fn index(self) -> usize {
+    /// Position in per-type tables (`Real` = 0, ..., `String` = 3).
+    pub fn index(self) -> usize {
         self as usize
     }
 }
 
+/// The type and the type-specific attributes of a variable.
 #[derive(Clone, Debug)]
-pub(crate) enum Kind {
+pub enum Kind {
     Real {
         unit: Option<String>,
         start: Option<f64>,
@@ -135,13 +139,23 @@ impl Variable {
     pub fn description(&self) -> &str {
         &self.description
     }
-    fn unit(&self) -> Option<&str> {
+    /// Its type and type-specific attributes.
+    pub fn kind(&self) -> &Kind {
+        &self.kind
+    }
+    /// The inputs an output depends on (type, vr).
+    pub fn dependencies(&self) -> &[(VarType, u32)] {
+        &self.depends_on
+    }
+    /// Its unit (Real variables).
+    pub fn unit(&self) -> Option<&str> {
         match &self.kind {
             Kind::Real { unit, .. } => unit.as_deref(),
             _ => None,
         }
     }
-    fn start_string(&self) -> Option<String> {
+    /// Its start value as XML writes it.
+    pub fn start_string(&self) -> Option<String> {
         match &self.kind {
             Kind::Real { start, .. } => start.map(fmt_f64),
             Kind::Integer { start, .. } => start.map(|x| x.to_string()),
@@ -149,14 +163,16 @@ impl Variable {
             Kind::String { start, .. } => start.clone(),
         }
     }
-    fn min_string(&self) -> Option<String> {
+    /// Its `min` as XML writes it (the `positive()` bound is not a `min`).
+    pub fn min_string(&self) -> Option<String> {
         match &self.kind {
             Kind::Real { min, .. } => min.map(fmt_f64),
             Kind::Integer { min, .. } => min.map(|x| x.to_string()),
             _ => None,
         }
     }
-    fn max_string(&self) -> Option<String> {
+    /// Its `max` as XML writes it.
+    pub fn max_string(&self) -> Option<String> {
         match &self.kind {
             Kind::Real { max, .. } => max.map(fmt_f64),
             Kind::Integer { max, .. } => max.map(|x| x.to_string()),
@@ -166,7 +182,7 @@ impl Variable {
 }
 
 /// Shortest representation that parses back to the same f64 (valid `xs:double`).
-fn fmt_f64(x: f64) -> String {
+pub fn fmt_f64(x: f64) -> String {
     format!("{x:?}")
 }
 
@@ -421,6 +437,17 @@ pub struct ModelDescriptionBuilder {
     default_experiment: Option<DefaultExperiment>,
     extra_units: Vec<(String, BaseUnit)>,
     doc_sections: Vec<DocSection>,
+    arrays: Vec<Array>,
+}
+
+/// A vector of Real variables `name[1]` .. `name[len]` at consecutive value references,
+/// declared with [`ModelDescriptionBuilder::real_vector`]: FMI 2.0 writes its elements as
+/// scalars (structured naming), FMI 3.0 as one array variable.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Array {
+    pub name: String,
+    pub first_vr: u32,
+    pub len: u32,
 }
 
 /// A section of the FMU's `documentation/index.html` (not part of the XML, so not of the
@@ -507,7 +534,7 @@ impl ModelDescriptionBuilder {
         self
     }
 
-    /// Validate the table and generate the XML and GUID.
+    /// Validate the table.
     ///
     /// # Panics
     /// With a message naming the problem if the table is wrong: duplicate or empty names,
@@ -686,11 +713,10 @@ impl ModelDescriptionBuilder {
             default_experiment: self.default_experiment,
             extra_units: self.extra_units,
             doc_sections: self.doc_sections,
+            arrays: self.arrays,
             output_reals: Vec::new(),
             checks: Checks::default(),
             by_vr,
-            guid: String::new(),
-            xml: String::new(),
         };
         md.output_reals = md
             .variables
@@ -699,17 +725,9 @@ impl ModelDescriptionBuilder {
             .map(|v| v.vr)
             .collect();
         md.checks = Checks::new(&md);
-        let placeholder = md.render_xml("{00000000-0000-0000-0000-000000000000}");
-        let uuid = uuid::Uuid::new_v5(&GUID_NAMESPACE, placeholder.as_bytes());
-        md.guid = format!("{{{}}}", uuid.hyphenated());
-        md.xml = md.render_xml(&md.guid);
         md
     }
 }
-
-/// Namespace of the name-based (v5) UUIDs used as GUIDs: fixed, so the GUID is a pure
-/// function of the XML content.
-const GUID_NAMESPACE: uuid::Uuid = uuid::Uuid::from_u128(0x6f1c_2b0e_6a3d_4f5e_9c1a_2d7e_8b4f_a001);
 
 /// The validated static interface of a model.
 #[derive(Clone, Debug)]
@@ -726,11 +744,10 @@ pub struct ModelDescription {
     default_experiment: Option<DefaultExperiment>,
     extra_units: Vec<(String, BaseUnit)>,
     doc_sections: Vec<DocSection>,
+    arrays: Vec<Array>,
     by_vr: [Vec<usize>; 4],
     output_reals: Vec<u32>,
     checks: Checks,
-    guid: String,
-    xml: String,
 }
 
 impl ModelDescription {
@@ -750,15 +767,44 @@ impl ModelDescription {
             default_experiment: None,
             extra_units: Vec::new(),
             doc_sections: Vec::new(),
+            arrays: Vec::new(),
         }
     }
-    /// The GUID, `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}`, a UUID v5 of the XML content.
-    pub fn guid(&self) -> &str {
-        &self.guid
+    /// `modelName`.
+    pub fn model_name(&self) -> &str {
+        &self.model_name
     }
-    /// The complete `modelDescription.xml` (contains [`Self::guid`]).
-    pub fn to_xml(&self) -> &str {
-        &self.xml
+    /// The model's description.
+    pub fn description(&self) -> &str {
+        &self.description
+    }
+    /// `author`, `version`, `copyright`, `license`.
+    pub fn meta(&self) -> [(&'static str, Option<&str>); 4] {
+        [
+            ("author", self.author.as_deref()),
+            ("version", self.version.as_deref()),
+            ("copyright", self.copyright.as_deref()),
+            ("license", self.license.as_deref()),
+        ]
+    }
+    /// The vectors declared with [`ModelDescriptionBuilder::real_vector`], in declaration
+    /// order.
+    pub fn arrays(&self) -> &[Array] {
+        &self.arrays
+    }
+    /// The array whose first element is Real `vr`, if any.
+    pub fn array_starting_at(&self, vr: u32) -> Option<&Array> {
+        self.arrays.iter().find(|a| a.first_vr == vr)
+    }
+    /// The array that contains Real `vr`, if any.
+    pub fn array_containing(&self, vr: u32) -> Option<&Array> {
+        self.arrays
+            .iter()
+            .find(|a| (a.first_vr..a.first_vr + a.len).contains(&vr))
+    }
+    /// The position of variable (`t`, `vr`) in [`Self::variables`].
+    pub fn position(&self, t: VarType, vr: u32) -> Option<usize> {
+        self.by_vr[t.index()].get(vr as usize).copied()
     }
     /// The model identifier.
     pub fn identifier(&self) -> &str {
@@ -814,7 +860,8 @@ impl ModelDescription {
         v
     }
 
-    fn unit_base(&self, name: &str) -> BaseUnit {
+    /// The base-unit definition of a unit used by a variable.
+    pub fn unit_base(&self, name: &str) -> BaseUnit {
         self.extra_units
             .iter()
             .find(|(n, _)| n == name)

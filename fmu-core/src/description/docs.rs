@@ -4,8 +4,10 @@
 use super::{Kind, ModelDescription};
 
 impl ModelDescription {
-    /// A self-contained HTML documentation page (for the .fmu's `documentation/index.html`).
-    pub fn to_html(&self) -> String {
+    /// A self-contained HTML documentation page (for the .fmu's `documentation/index.html`)
+    /// of the FMU that `standard` (e.g. "FMI 2.0") exports with `token_label` (e.g. "GUID")
+    /// `token`.
+    pub fn to_html(&self, standard: &str, token_label: &str, token: &str) -> String {
         let e = html_escape;
         let mut s = String::new();
         s.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
@@ -18,10 +20,15 @@ impl ModelDescription {
         ));
         s.push_str("<ul>\n");
         s.push_str(&format!(
-            "<li>FMI 2.0 Co-Simulation, model identifier <code>{}</code></li>\n",
+            "<li>{} Co-Simulation, model identifier <code>{}</code></li>\n",
+            e(standard),
             e(&self.identifier)
         ));
-        s.push_str(&format!("<li>GUID <code>{}</code></li>\n", e(&self.guid)));
+        s.push_str(&format!(
+            "<li>{} <code>{}</code></li>\n",
+            e(token_label),
+            e(token)
+        ));
         if let Some(a) = &self.author {
             s.push_str(&format!("<li>Author: {}</li>\n", e(a)));
         }

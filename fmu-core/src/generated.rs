@@ -4,16 +4,14 @@
 
 use std::path::Path;
 
-use crate::ModelDescription;
-
 const UPDATE: &str = "UPDATE_MODEL_DESCRIPTION";
 
 /// Writes what an FMU archive carries besides its binary: `modelDescription.xml` and the
-/// documentation page `index.html`, into `dir`.
-pub fn write_fmu_files(description: &ModelDescription, dir: &Path) -> std::io::Result<()> {
+/// documentation page `index.html`, into `dir` (each front end renders them).
+pub fn write_fmu_files(xml: &str, html: &str, dir: &Path) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
-    std::fs::write(dir.join("modelDescription.xml"), description.to_xml())?;
-    std::fs::write(dir.join("index.html"), description.to_html())
+    std::fs::write(dir.join("modelDescription.xml"), xml)?;
+    std::fs::write(dir.join("index.html"), html)
 }
 
 /// Checks that the file at `path` holds exactly `content` (or writes it when updating).

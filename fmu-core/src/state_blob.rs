@@ -1,19 +1,38 @@
-//! The serialized FMU state: a versioned, checksummed blob of [`Dynamic`].
+//! The serialized FMU state: a versioned, checksummed blob of [`Dynamic`], the same format
+//! for both FMI versions. The magic bytes name the version; the token (the FMI 2.0 GUID or the
+//! FMI 3.0 instantiation token) names the FMU, so a blob of the other version or of another
+//! FMU is refused with a message saying which.
 
 use crate::description::{ModelDescription, VarType};
 use crate::instance::{Dynamic, Failure, err};
 use crate::machine::MachineState;
 use serde::Serialize;
 
-/// Magic bytes at the start of a serialized FMU state.
-pub const STATE_MAGIC: &[u8; 8] = b"FMI2CSst";
+/// The magic bytes at the start of a serialized FMU state, one per FMI version.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct StateMagic {
+    pub bytes: &'static [u8; 8],
+    /// "FMI 2.0" or "FMI 3.0".
+    pub version: &'static str,
+}
+
+/// The FMI 2.0 front end's magic (the format's original one).
+pub const FMI2_MAGIC: StateMagic = StateMagic {
+    bytes: b"FMI2CSst",
+    version: "FMI 2.0",
+};
+/// The FMI 3.0 front end's magic.
+pub const FMI3_MAGIC: StateMagic = StateMagic {
+    bytes: b"FMI3CSst",
+    version: "FMI 3.0",
+};
 /// Version of the serialized FMU state format (2: trailing FNV-1a checksum; 3: the setup
 /// flag and the previous communication point).
 pub const STATE_FORMAT_VERSION: u32 = 3;
 
 /// 64-bit FNV-1a. Any single changed byte changes the hash (each step is a bijection of
 /// the running hash), so one corrupted byte anywhere in a blob is always detected.
-pub(crate) fn fnv1a64(bytes: &[u8]) -> u64 {
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for &b in bytes {
         h ^= u64::from(b);
@@ -24,14 +43,15 @@ pub(crate) fn fnv1a64(bytes: &[u8]) -> u64 {
 
 /// `magic | version u32 LE | guid len u32 LE | guid | payload len u64 LE | postcard payload
 /// | FNV-1a 64 of everything before it (u64 LE)`
-pub(crate) fn serialize_state<S: Serialize>(
+pub fn serialize_state<S: Serialize>(
+    magic: StateMagic,
     guid: &str,
     d: &Dynamic<S>,
 ) -> Result<Vec<u8>, Failure> {
     let payload = postcard::to_stdvec(d)
         .map_err(|e| Failure::Error(format!("serializing the FMU state failed: {e}")))?;
     let mut out = Vec::with_capacity(8 + 4 + 4 + guid.len() + 8 + payload.len() + 8);
-    out.extend_from_slice(STATE_MAGIC);
+    out.extend_from_slice(magic.bytes);
     out.extend_from_slice(&STATE_FORMAT_VERSION.to_le_bytes());
     out.extend_from_slice(&(guid.len() as u32).to_le_bytes());
     out.extend_from_slice(guid.as_bytes());
@@ -42,7 +62,9 @@ pub(crate) fn serialize_state<S: Serialize>(
     Ok(out)
 }
 
-pub(crate) fn deserialize_state<S: serde::de::DeserializeOwned>(
+pub fn deserialize_state<S: serde::de::DeserializeOwned>(
+    magic: StateMagic,
+    guid_expected: &str,
     desc: &ModelDescription,
     blob: &[u8],
 ) -> Result<Dynamic<S>, Failure> {
@@ -55,8 +77,15 @@ pub(crate) fn deserialize_state<S: serde::de::DeserializeOwned>(
         Ok(h)
     }
     let mut b = blob;
-    if take(&mut b, 8, "magic")? != STATE_MAGIC {
-        return err("not a serialized FMU state of an fmi2-cs FMU (wrong magic bytes)".into());
+    let found = take(&mut b, 8, "magic")?;
+    if found != magic.bytes {
+        return match [FMI2_MAGIC, FMI3_MAGIC].iter().find(|m| m.bytes == found) {
+            Some(other) => err(format!(
+                "serialized FMU state of the {} version of an FMU: this FMU is its {} version",
+                other.version, magic.version
+            )),
+            None => err("not a serialized FMU state of an fmi2-cs FMU (wrong magic bytes)".into()),
+        };
     }
     let version = u32::from_le_bytes(take(&mut b, 4, "version")?.try_into().unwrap_or_default());
     if version != STATE_FORMAT_VERSION {
@@ -70,11 +99,10 @@ pub(crate) fn deserialize_state<S: serde::de::DeserializeOwned>(
             .unwrap_or_default(),
     );
     let guid = take(&mut b, glen as usize, "GUID")?;
-    if guid != desc.guid().as_bytes() {
+    if guid != guid_expected.as_bytes() {
         return err(format!(
-            "serialized FMU state belongs to another FMU (GUID {} instead of {})",
+            "serialized FMU state belongs to another FMU (GUID {} instead of {guid_expected})",
             String::from_utf8_lossy(guid),
-            desc.guid()
         ));
     }
     let plen = u64::from_le_bytes(

@@ -1,0 +1,438 @@
+//! The generic bodies of the FMI 3.0 Co-Simulation functions.
+//! [`export_fmi3_cs!`](crate::export_fmi3_cs) generates one `extern "C"` forwarder per
+//! function in the FMU crate.
+//!
+//! Every function that takes an instance: returns `fmi3Error` for a NULL instance (no
+//! logger to report to), checks the call against the state table (`machine`; an illegal call
+//! is logged as "fmi3XXX: illegal call sequence (state ...)" and returns `fmi3Error` without
+//! changing the instance), checks its arguments completely before changing anything, and
+//! runs inside `catch_unwind`: a panic is logged and returns `fmi3Fatal`, and the instance
+//! becomes Fatal (only `fmi3FreeInstance` and `fmi3FreeFMUState` are then accepted).
+//!
+//! # Safety
+//! All functions here are `unsafe` because they dereference the host's raw pointers. The
+//! caller (the host, through the generated forwarders) must uphold the FMI 3.0 contract:
+//! `instance` is NULL or an instance returned by `fmi3InstantiateCoSimulation` of this FMU
+//! and not yet freed, not used concurrently from two threads; arrays have the lengths their
+//! count arguments give; strings are NUL-terminated; FMU state pointers come from this FMU.
+
+mod state;
+mod unsupported;
+mod values;
+
+pub use state::*;
+pub use unsupported::*;
+pub use values::*;
+
+use crate::Fmi3Export;
+use crate::machine::allowed;
+use crate::sys::{
+    fmi3Boolean, fmi3Float64, fmi3Instance, fmi3InstanceEnvironment, fmi3LogMessageCallback,
+    fmi3Status, fmi3String, fmi3ValueReference,
+};
+use fmu_core::state_blob::FMI3_MAGIC;
+use fmu_core::{Api, Failure, HostLog, Instance, MachineState, Res, Status};
+use std::ffi::{CStr, CString, c_char};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::PathBuf;
+use std::ptr;
+
+const ERROR: fmi3Status = Status::Error as fmi3Status;
+const FATAL: fmi3Status = Status::Fatal as fmi3Status;
+
+/// What the core says and does differently for FMI 3.0.
+pub(crate) static API: Api = Api {
+    version: "FMI 3.0",
+    exit_initialization_mode: "fmi3ExitInitializationMode",
+    do_step: "fmi3DoStep",
+    missing_experiment: None,
+    after_discard: MachineState::StepComplete,
+    state_magic: FMI3_MAGIC,
+    always_log_warnings: false,
+    vr_label: crate::vrs::label,
+};
+
+/// The host's fmi3LogMessageCallback (may be NULL: then nothing is logged) and environment.
+#[derive(Clone, Copy)]
+struct HostLogger {
+    log_message: fmi3LogMessageCallback,
+    env: fmi3InstanceEnvironment,
+}
+
+// SAFETY: `env` is an opaque pointer owned by the host that this layer never dereferences;
+// it is only passed back to the host's callback. FMI 3.0 lets an importer call an instance
+// from any thread (one at a time, section 2.2.1), so moving it with the instance is expected.
+unsafe impl Send for HostLogger {}
+
+impl HostLog for HostLogger {
+    /// Calls `logMessage` with a finished string; `#` is doubled (FMI 3.0 reads `#<vr>#` as
+    /// a variable reference).
+    fn log(&self, _instance: &CStr, status: Status, category: &CStr, msg: &str) {
+        let Some(f) = self.log_message else { return };
+        let msg = CString::new(msg.replace('\0', "\\0").replace('#', "##")).unwrap_or_default();
+        // SAFETY: `f` is the host's fmi3LogMessageCallback; both strings are valid,
+        // NUL-terminated and outlive the call (FMI 3.0: the host copies what it keeps).
+        unsafe {
+            f(
+                self.env,
+                status as fmi3Status,
+                category.as_ptr(),
+                msg.as_ptr(),
+            )
+        }
+    }
+}
+
+/// Compile-time proof that an instance can move between threads.
+#[allow(dead_code)]
+fn instance_is_send<M: Fmi3Export>() {
+    fn is_send<T: Send>() {}
+    is_send::<Instance<M>>();
+}
+
+fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = p.downcast_ref::<&str>() {
+        (*s).to_owned()
+    } else if let Some(s) = p.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "non-string panic payload".to_owned()
+    }
+}
+
+/// The common wrapper: NULL check, state check, catch_unwind, logging of failures.
+///
+/// # Safety
+/// `c` is NULL or a live instance of model `M` (see the module docs).
+pub(crate) unsafe fn with_instance<M: Fmi3Export>(
+    c: fmi3Instance,
+    func: &'static str,
+    allowed_states: u16,
+    f: impl FnOnce(&mut Instance<M>) -> Res,
+) -> fmi3Status {
+    if c.is_null() {
+        return ERROR;
+    }
+    let p = c.cast::<Instance<M>>();
+    let r = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: per this function's contract `p` points to a live Instance<M> that nobody
+        // else accesses during this call.
+        let inst = unsafe { &mut *p };
+        if !inst.state_allowed(allowed_states) {
+            return illegal_call_sequence(inst, func);
+        }
+        match f(inst) {
+            Ok(s) => s as fmi3Status,
+            Err(e) => report_failure(inst, func, e),
+        }
+    }));
+    match r {
+        Ok(s) => s,
+        Err(payload) => {
+            let msg = panic_message(&*payload);
+            let _ = catch_unwind(AssertUnwindSafe(|| {
+                // SAFETY: as above; the closure that panicked no longer borrows the instance.
+                let inst = unsafe { &mut *p };
+                inst.d.machine = MachineState::Fatal;
+                inst.log_status(
+                    Status::Fatal,
+                    &format!("{func}: internal error (panic): {msg}"),
+                );
+            }));
+            FATAL
+        }
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn illegal_call_sequence<M: Fmi3Export>(inst: &Instance<M>, func: &str) -> fmi3Status {
+    inst.log_status(
+        Status::Error,
+        &format!("{func}: illegal call sequence (state {:?})", inst.machine()),
+    );
+    ERROR
+}
+
+#[cold]
+#[inline(never)]
+fn report_failure<M: Fmi3Export>(inst: &Instance<M>, func: &str, e: Failure) -> fmi3Status {
+    match e {
+        Failure::Error(m) => {
+            inst.log_status(Status::Error, &format!("{func}: {m}"));
+            ERROR
+        }
+        Failure::Discard(m) => {
+            inst.log_status(Status::Discard, &format!("{func}: {m}"));
+            Status::Discard as fmi3Status
+        }
+    }
+}
+
+/// A slice from a C array; `None` for NULL with `n > 0`.
+///
+/// # Safety
+/// If non-NULL, `p` points to `n` valid, initialized `T`s that outlive `'a`.
+pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
+    if n == 0 {
+        Some(&[])
+    } else if p.is_null() {
+        None
+    } else {
+        // SAFETY: non-NULL and, per the contract, valid for `n` elements.
+        Some(unsafe { std::slice::from_raw_parts(p, n) })
+    }
+}
+
+/// A mutable slice from a C array; `None` for NULL with `n > 0`.
+///
+/// # Safety
+/// If non-NULL, `p` points to `n` writable `T`s, not aliased, that outlive `'a`.
+pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
+    if n == 0 {
+        Some(&mut [])
+    } else if p.is_null() {
+        None
+    } else {
+        // SAFETY: non-NULL and, per the contract, valid and unaliased for `n` elements.
+        Some(unsafe { std::slice::from_raw_parts_mut(p, n) })
+    }
+}
+
+/// `fmi3GetVersion`
+pub fn get_version() -> *const c_char {
+    c"3.0".as_ptr()
+}
+
+/// `fmi3SetDebugLogging`
+///
+/// # Safety
+/// See the module docs.
+pub unsafe fn set_debug_logging<M: Fmi3Export>(
+    c: fmi3Instance,
+    logging_on: fmi3Boolean,
+    n: usize,
+    categories: *const fmi3String,
+) -> fmi3Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance::<M>(
+            c,
+            "fmi3SetDebugLogging",
+            const { allowed::of("fmi3SetDebugLogging") },
+            |inst| {
+                if n == 0 {
+                    return inst.set_debug_logging(logging_on, None);
+                }
+                // SAFETY: the host passes `n` category pointers.
+                let Some(ptrs) = slice(categories, n) else {
+                    return Err(Failure::Error(
+                        "NULL categories with nCategories > 0".into(),
+                    ));
+                };
+                let mut cats = Vec::with_capacity(n);
+                for &p in ptrs {
+                    if p.is_null() {
+                        return Err(Failure::Error("NULL category name".into()));
+                    }
+                    // SAFETY: non-NULL, NUL-terminated per the contract.
+                    cats.push(CStr::from_ptr(p));
+                }
+                inst.set_debug_logging(logging_on, Some(&cats))
+            },
+        )
+    }
+}
+
+/// `fmi3InstantiateCoSimulation`: NULL (after logging why, when there is a logger) for a
+/// NULL or empty name, a NULL or foreign instantiation token, `eventModeUsed = true` (no event
+/// mode) or required intermediate variables (no intermediate update).
+///
+/// # Safety
+/// String arguments are NULL or NUL-terminated; `required` has `n_required` elements.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn instantiate_co_simulation<M: Fmi3Export>(
+    instance_name: fmi3String,
+    token: fmi3String,
+    resource_path: fmi3String,
+    _visible: fmi3Boolean,
+    logging_on: fmi3Boolean,
+    event_mode_used: fmi3Boolean,
+    _early_return_allowed: fmi3Boolean,
+    _required: *const fmi3ValueReference,
+    n_required: usize,
+    env: fmi3InstanceEnvironment,
+    log_message: fmi3LogMessageCallback,
+    _intermediate_update: crate::sys::fmi3IntermediateUpdateCallback,
+) -> fmi3Instance {
+    let r = catch_unwind(AssertUnwindSafe(|| {
+        let host = HostLogger { log_message, env };
+        let cstr = |p: fmi3String| -> Option<CString> {
+            // SAFETY: non-NULL strings are NUL-terminated per the contract; copied at once.
+            (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) }.to_owned())
+        };
+        let name = cstr(instance_name).unwrap_or_default();
+        let fail = |msg: String| {
+            host.log(
+                &name,
+                Status::Error,
+                c"logStatusError",
+                &format!("fmi3InstantiateCoSimulation: {msg}"),
+            );
+            ptr::null_mut()
+        };
+        if name.is_empty() {
+            return fail("the instance name is NULL or empty".into());
+        }
+        let ours = M::fmi3().xml.token();
+        match cstr(token) {
+            None => return fail("the instantiation token is NULL".into()),
+            Some(g) if g.as_bytes() != ours.as_bytes() => {
+                return fail(format!(
+                    "instantiation token mismatch: the host passed {} but this binary implements {ours} (model description and binary out of sync?)",
+                    g.to_string_lossy(),
+                ));
+            }
+            _ => {}
+        }
+        if event_mode_used {
+            return fail(
+                "eventModeUsed = true, but this FMU has no event mode (hasEventMode=\"false\")"
+                    .into(),
+            );
+        }
+        if n_required > 0 {
+            return fail(format!(
+                "{n_required} required intermediate variables, but this FMU provides no \
+                 intermediate update (providesIntermediateUpdate=\"false\")"
+            ));
+        }
+        let resources = cstr(resource_path).map(|p| PathBuf::from(p.to_string_lossy().as_ref()));
+        let inst = Box::new(Instance::<M>::new(
+            &API,
+            name,
+            Box::new(host),
+            logging_on,
+            resources,
+        ));
+        Box::into_raw(inst).cast()
+    }));
+    r.unwrap_or(ptr::null_mut())
+}
+
+/// `fmi3FreeInstance` (accepted in every state, including Fatal; NULL is ignored).
+///
+/// # Safety
+/// See the module docs; `c` must not be used afterwards.
+pub unsafe fn free_instance<M: Fmi3Export>(c: fmi3Instance) {
+    if c.is_null() {
+        return;
+    }
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: `c` was produced by Box::into_raw in `instantiate_co_simulation` and is
+        // freed once.
+        drop(unsafe { Box::from_raw(c.cast::<Instance<M>>()) });
+    }));
+}
+
+/// `fmi3EnterInitializationMode`: takes the experiment (FMI 2.0's fmi2SetupExperiment).
+///
+/// # Safety
+/// See the module docs.
+pub unsafe fn enter_initialization_mode<M: Fmi3Export>(
+    c: fmi3Instance,
+    _tolerance_defined: fmi3Boolean,
+    _tolerance: fmi3Float64,
+    start_time: fmi3Float64,
+    stop_time_defined: fmi3Boolean,
+    stop_time: fmi3Float64,
+) -> fmi3Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance::<M>(
+            c,
+            "fmi3EnterInitializationMode",
+            const { allowed::of("fmi3EnterInitializationMode") },
+            |i| {
+                i.setup_experiment(start_time, stop_time_defined.then_some(stop_time))?;
+                i.enter_initialization_mode()
+            },
+        )
+    }
+}
+
+macro_rules! simple {
+    ($(#[$m:meta])* $fn:ident, $name:literal, $method:ident) => {
+        $(#[$m])*
+        ///
+        /// # Safety
+        /// See the module docs.
+        pub unsafe fn $fn<M: Fmi3Export>(c: fmi3Instance) -> fmi3Status {
+            // SAFETY: forwarded contract.
+            unsafe { with_instance::<M>(c, $name, const { allowed::of($name) }, |i| i.$method()) }
+        }
+    };
+}
+
+simple!(
+    /// `fmi3ExitInitializationMode`: to Step Mode (`eventModeUsed` is always false).
+    exit_initialization_mode,
+    "fmi3ExitInitializationMode",
+    exit_initialization_mode
+);
+simple!(
+    /// `fmi3Terminate`
+    terminate,
+    "fmi3Terminate",
+    terminate
+);
+simple!(
+    /// `fmi3Reset`: back to Instantiated with every start value.
+    reset,
+    "fmi3Reset",
+    reset
+);
+
+/// `fmi3DoStep`: no event mode and no early return, so on every return
+/// `eventHandlingNeeded` and `earlyReturn` are false; `terminateSimulation` is true after a
+/// discarded step (the FMU cannot continue from here; its state is the last good one) or a
+/// model error; `lastSuccessfulTime` is `t + h` after a step, else the instance time.
+///
+/// # Safety
+/// See the module docs; the four out-pointers are NULL or point to writable variables.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn do_step<M: Fmi3Export>(
+    c: fmi3Instance,
+    current_communication_point: fmi3Float64,
+    communication_step_size: fmi3Float64,
+    _no_set_fmu_state_prior_to_current_point: fmi3Boolean,
+    event_handling_needed: *mut fmi3Boolean,
+    terminate_simulation: *mut fmi3Boolean,
+    early_return: *mut fmi3Boolean,
+    last_successful_time: *mut fmi3Float64,
+) -> fmi3Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance::<M>(c, "fmi3DoStep", const { allowed::of("fmi3DoStep") }, |i| {
+            if event_handling_needed.is_null()
+                || terminate_simulation.is_null()
+                || early_return.is_null()
+                || last_successful_time.is_null()
+            {
+                return Err(Failure::Error(
+                    "NULL out-argument: eventHandlingNeeded, terminateSimulation, earlyReturn \
+                     and lastSuccessfulTime must each point to a variable"
+                        .into(),
+                ));
+            }
+            let r = i.do_step(current_communication_point, communication_step_size);
+            // SAFETY: the four pointers are non-NULL (checked) and writable (contract).
+            *event_handling_needed = false;
+            *early_return = false;
+            *terminate_simulation =
+                matches!(r, Err(Failure::Discard(_))) || i.machine() == MachineState::Error;
+            *last_successful_time = i.d.last_successful_time;
+            r
+        })
+    }
+}
