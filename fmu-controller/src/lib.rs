@@ -102,13 +102,13 @@ static DESCRIPTION: LazyLock<ModelDescription> = LazyLock::new(|| {
         "With `reference` = 2 the inputs `eta_ref`, `eta_ref_dot` replace the paper's trajectory; a heading reference may be wrapped into (-pi, pi]: angular errors are wrapped.",
     ])
     .doc_section("Sampled-controller semantics", &[
-        "Both laws are sampled at the communication points: the outputs at a point are computed from the inputs at that point and the internal state; fmi2DoStep advances the internal state (the FTDSMC filter, integrals and differentiator) over the step with those inputs held. The laws have a stability bound on the step h (docs/MODEL.md of the source repository); a longer step returns fmi2Warning naming the bound.",
+        "Both laws are sampled at the communication points: the outputs at a point are computed from the inputs at that point and the internal state; the step (fmi2DoStep, fmi3DoStep) advances the internal state (the FTDSMC filter, integrals and differentiator) over the step with those inputs held. The laws have a stability bound on the step h (docs/MODEL.md of the source repository); a longer step returns a warning status naming the bound.",
     ])
     .doc_section("Known limits", &[
         "- The paper's PD applies the earth-frame PD force directly as a body-frame force; it diverges once yaw moves far from 0. `pd_transpose_jacobian` = true maps it into the body frame.",
         "- The sampled PD is unstable above about 2 (Iy + Mq) / kd[4] = 3.6 ms with the default vehicle.",
         "- tau is a generalized force: no thruster allocation; the optional saturation clamps tau per axis.",
-        "- Configurations known to fail (for example K2 <= 1) are accepted with a warning at fmi2ExitInitializationMode.",
+        "- Configurations known to fail (for example K2 <= 1) are accepted with a warning when initialization mode is left.",
     ])
     .doc_section("Source and licence", &[uuv::PAPER, "Licence: MIT OR Apache-2.0 (the uuv-fmu developers)."])
     // Units of the differentiator's bound on the derivative of e2_dot (jerk).

@@ -65,12 +65,12 @@ static DESCRIPTION: LazyLock<ModelDescription> = LazyLock::new(|| {
         "`tau_ext[1..5]` is an extra body-frame force added to `tau` and the disturbance (0 by default).",
     ])
     .doc_section("What happens at a communication step", &[
-        "`tau` and `tau_ext` are held over the step; the vehicle (eqs. 1-2 of the paper) is integrated with classical RK4 in ceil(h / max_step) equal sub-steps, the ocean disturbance (eq. 29) evaluated at the stage times. A step needing more than 1e6 sub-steps is refused with fmi2Error and changes nothing.",
+        "`tau` and `tau_ext` are held over the step; the vehicle (eqs. 1-2 of the paper) is integrated with classical RK4 in ceil(h / max_step) equal sub-steps, the ocean disturbance (eq. 29) evaluated at the stage times. A step needing more than 1e6 sub-steps is refused with an error status (fmi2Error, fmi3Error) and changes nothing.",
     ])
     .doc_section("Known limits", &[
-        "- Pitch must stay within |theta| <= acos(1e-6) (89.99994 degrees): the Euler-angle kinematics is singular at 90 degrees. A step that reaches it is discarded (fmi2Discard) and the outputs stay at the last good step.",
+        "- Pitch must stay within |theta| <= acos(1e-6) (89.99994 degrees): the Euler-angle kinematics is singular at 90 degrees. A step that reaches it is discarded (fmi2Discard, fmi3Discard with terminateSimulation) and the outputs stay at the last good step.",
         "- A step that ends with a body-frame velocity |nu_i| above `nu_max[i]` (default 10 m/s, 10 rad/s) is discarded: the run is blowing up.",
-        "- An absurd force (tau + tau_ext overflowing the accelerations) makes `eta_ddot` unreadable (fmi2Error on the get); the other outputs stay readable.",
+        "- An absurd force (tau + tau_ext overflowing the accelerations) makes `eta_ddot` unreadable (an error status on the get); the other outputs stay readable.",
         "- Uncontrolled, the vehicle capsizes in pitch under the paper's disturbance within about a second.",
     ])
     .doc_section("Source and licence", &[uuv::PAPER, "Licence: MIT OR Apache-2.0 (the uuv-fmu developers)."])
