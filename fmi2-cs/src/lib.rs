@@ -120,6 +120,16 @@ pub trait Fmi2Export: fmu_core::Model {
     fn fmi2_xml() -> &'static ModelXml;
 }
 
+/// How the README's variable table names a variable under FMI 2.0 (a
+/// [`fmu_core::ReadmeName`]): `` `tau[1..5]` Real, vr 0..4 ``.
+pub fn readme_name(t: fmu_core::VarType, vr: u32, n: u32, base: &str) -> String {
+    if n == 1 {
+        format!("`{base}` {}, vr {vr}", t.as_str())
+    } else {
+        format!("`{base}[1..{n}]` {}, vr {vr}..{}", t.as_str(), vr + n - 1)
+    }
+}
+
 /// Writes the FMI 2.0 `modelDescription.xml` and `documentation/index.html` of `M` into
 /// `dir` (the FMU crate's describe binary calls it; `scripts/build-fmus` packs them).
 pub fn write_fmu_files<M: Fmi2Export>(dir: &std::path::Path) -> std::io::Result<()> {

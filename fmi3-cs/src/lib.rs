@@ -40,6 +40,8 @@
 //! warnings, the test hook) is as the `fmi2-cs` crate docs describe.
 
 pub mod abi;
+#[cfg(feature = "host")]
+pub mod host;
 mod machine;
 pub mod vrs;
 mod xml;
@@ -76,6 +78,21 @@ pub trait Fmi3Export: fmu_core::Model {
     fn fmi3_xml() -> &'static ModelXml {
         &Self::fmi3().xml
     }
+}
+
+/// How the README's variable table names a variable under FMI 3.0 (a
+/// [`fmu_core::ReadmeName`]): `` `tau` Float64[5], vr 1000 ``.
+pub fn readme_name(t: fmu_core::VarType, vr: u32, n: u32, base: &str) -> String {
+    let dims = if n == 1 {
+        String::new()
+    } else {
+        format!("[{n}]")
+    };
+    format!(
+        "`{base}` {}{dims}, vr {}",
+        vrs::type_name(t),
+        vrs::fmi3_vr(t, vr)
+    )
 }
 
 /// Writes the FMI 3.0 `modelDescription.xml` and `documentation/index.html` of `M` into

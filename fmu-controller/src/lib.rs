@@ -374,7 +374,10 @@ mod tests {
             <UuvController as fmi3_cs::Fmi3Export>::fmi3_xml().xml(),
         )
         .unwrap();
-        let summary = description.to_markdown_summary();
+        let summary = description.to_markdown_summary(&[
+            ("FMI 2.0", fmi2_cs::readme_name),
+            ("FMI 3.0", fmi3_cs::readme_name),
+        ]);
         fmu_core::generated::check_section(
             &root.join("README.md"),
             "uuv_controller variables",

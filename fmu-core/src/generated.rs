@@ -33,6 +33,17 @@ pub fn check_file(path: &Path, content: &str) -> Result<(), String> {
 /// Checks that the text between the lines `<!-- BEGIN {marker} -->` and `<!-- END {marker} -->`
 /// of the file at `path` is exactly `content` (or replaces it when updating).
 pub fn check_section(path: &Path, marker: &str, content: &str) -> Result<(), String> {
+    check_section_with(path, marker, content, UPDATE)
+}
+
+/// [`check_section`] with another environment variable for updating (`update_var` set:
+/// replace the section instead of comparing it).
+pub fn check_section_with(
+    path: &Path,
+    marker: &str,
+    content: &str,
+    update_var: &str,
+) -> Result<(), String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let (begin, end) = (
         format!("<!-- BEGIN {marker} -->\n"),
@@ -46,13 +57,13 @@ pub fn check_section(path: &Path, marker: &str, content: &str) -> Result<(), Str
         + text[start..]
             .find(&end)
             .ok_or(format!("{}: no line {end}", path.display()))?;
-    if std::env::var_os(UPDATE).is_some() {
+    if std::env::var_os(update_var).is_some() {
         let updated = format!("{}{content}{}", &text[..start], &text[stop..]);
         std::fs::write(path, updated).map_err(|e| format!("{}: {e}", path.display()))?;
     } else if text[start..stop] != *content {
         return Err(format!(
             "{}: the section {marker} differs from what the code generates: regenerate it with \
-             {UPDATE}=1 cargo test",
+             {update_var}=1 cargo test",
             path.display()
         ));
     }

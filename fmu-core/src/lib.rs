@@ -76,8 +76,8 @@ mod values;
 
 pub use description::{
     Array, BooleanVar, Causality, DefaultExperiment, IntegerVar, Kind, ModelDescription,
-    ModelDescriptionBuilder, RealVar, STANDARD_LOG_CATEGORIES, StringVar, VarType, Variable,
-    fmt_f64,
+    ModelDescriptionBuilder, ReadmeName, RealVar, STANDARD_LOG_CATEGORIES, StringVar, VarType,
+    Variable, fmt_f64,
 };
 pub use instance::{
     Api, Dynamic, Failure, FmiBool, HostLog, Instance, LogCategory, PANIC_ON_STEP_INSTANCE_NAME,

@@ -1,7 +1,11 @@
 //! The model description as documentation: the FMU's `documentation/index.html` and the
 //! Markdown tables of the README.
 
-use super::{Kind, ModelDescription};
+use super::{Kind, ModelDescription, VarType};
+
+/// How a front end names a variable in the README table: (type, first vr, element count,
+/// base name) -> the cell.
+pub type ReadmeName = fn(VarType, u32, u32, &str) -> String;
 
 impl ModelDescription {
     /// A self-contained HTML documentation page (for the .fmu's `documentation/index.html`)
@@ -107,16 +111,13 @@ impl ModelDescription {
         s
     }
 
-    /// Like [`Self::to_markdown_table`], with each structured vector `x[1]..x[n]` (consecutive,
-    /// same causality and type) folded into one row `x[1..n]`: units listed once each, equal
-    /// start/min/max shown once and differing ones as a list, the descriptions' common part.
-    pub fn to_markdown_summary(&self) -> String {
-        fn split(name: &str) -> Option<(&str, &str)> {
-            let open = name.rfind('[')?;
-            let index = name.strip_suffix(']')?.get(open + 1..)?;
-            index.parse::<u32>().ok()?;
-            Some((&name[..open], index))
-        }
+    /// The README's variable table: one row per variable of the FMU's interface, each vector
+    /// `x[1]..x[n]` folded into one row (units listed once each, equal start/min/max shown
+    /// once and differing ones as a list, the descriptions' common part). The first columns
+    /// are the names under each FMI version: `names` gives, per version, its column title and
+    /// how it names (type, first vr, element count, base name) -- see
+    /// `fmi2_cs::readme_name` and `fmi3_cs::readme_name`.
+    pub fn to_markdown_summary(&self, names: &[(&str, ReadmeName)]) -> String {
         fn fold(values: Vec<&str>) -> String {
             if values.iter().all(|v| *v == values[0]) {
                 values[0].to_owned()
@@ -125,69 +126,63 @@ impl ModelDescription {
             }
         }
         let rows = self.rows();
-        let mut s = String::from(
-            "| Name | Causality | Type | Unit | Start | Min | Max | Description |\n|---|---|---|---|---|---|---|---|\n",
-        );
+        let mut s = String::from("|");
+        for (title, _) in names {
+            s.push_str(&format!(" {title} |"));
+        }
+        s.push_str(" Causality | Unit | Start | Min | Max | Description |\n|");
+        s.push_str(&"---|".repeat(names.len() + 6));
+        s.push('\n');
         let mut i = 0;
         while i < rows.len() {
-            let mut j = i + 1;
-            let base = split(&rows[i][0]).map(|(b, _)| b);
-            if base.is_some() {
-                while j < rows.len()
-                    && split(&rows[j][0]).map(|(b, _)| b) == base
-                    && rows[j][1] == rows[i][1]
-                    && rows[j][2] == rows[i][2]
-                {
-                    j += 1;
+            let v = &self.variables[i];
+            let array = (v.var_type() == VarType::Real)
+                .then(|| self.array_starting_at(v.vr))
+                .flatten();
+            let (n, base) = match array {
+                Some(a) => (a.len as usize, a.name.as_str()),
+                None => (1, v.name()),
+            };
+            let group = &rows[i..i + n];
+            let mut units: Vec<&str> = Vec::new();
+            for r in group {
+                if !units.contains(&r[3].as_str()) {
+                    units.push(&r[3]);
                 }
             }
-            let group = &rows[i..j];
-            let row: [String; 8] = if group.len() == 1 {
-                group[0].clone()
+            let column = |c: usize| fold(group.iter().map(|r| r[c].as_str()).collect());
+            let mut common = group[0][7].clone();
+            for r in &group[1..] {
+                let k = common
+                    .chars()
+                    .zip(r[7].chars())
+                    .take_while(|(a, b)| a == b)
+                    .count();
+                common = common.chars().take(k).collect();
+            }
+            let common = if n > 1 {
+                common.trim_end_matches([',', ' ', ';', ':']).to_owned()
             } else {
-                let (first, last) = (
-                    split(&group[0][0]).unwrap().1,
-                    split(&group[j - i - 1][0]).unwrap().1,
-                );
-                let mut units: Vec<&str> = Vec::new();
-                for r in group {
-                    if !units.contains(&r[3].as_str()) {
-                        units.push(&r[3]);
-                    }
-                }
-                let column = |c: usize| fold(group.iter().map(|r| r[c].as_str()).collect());
-                let mut common = group[0][7].clone();
-                for r in &group[1..] {
-                    let n = common
-                        .chars()
-                        .zip(r[7].chars())
-                        .take_while(|(a, b)| a == b)
-                        .count();
-                    common = common.chars().take(n).collect();
-                }
-                let common = common.trim_end_matches([',', ' ', ';', ':']).to_owned();
-                [
-                    format!("{}[{first}..{last}]", base.unwrap()),
-                    group[0][1].clone(),
-                    group[0][2].clone(),
-                    units.join(", "),
-                    column(4),
-                    column(5),
-                    column(6),
-                    common,
-                ]
+                common
             };
+            let mut cells: Vec<String> = names
+                .iter()
+                .map(|(_, name)| name(v.var_type(), v.vr, n as u32, base))
+                .collect();
+            cells.extend([
+                group[0][1].clone(),
+                units.join(", "),
+                column(4),
+                column(5),
+                column(6),
+                common,
+            ]);
             s.push('|');
-            for (k, c) in row.iter().enumerate() {
-                let c = c.replace('|', "\\|");
-                if k == 0 {
-                    s.push_str(&format!(" `{c}` |"));
-                } else {
-                    s.push_str(&format!(" {c} |"));
-                }
+            for c in cells {
+                s.push_str(&format!(" {} |", c.replace('|', "\\|")));
             }
             s.push('\n');
-            i = j;
+            i += n;
         }
         s
     }

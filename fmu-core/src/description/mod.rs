@@ -9,6 +9,7 @@ use std::collections::HashSet;
 
 mod checks;
 mod docs;
+pub use docs::ReadmeName;
 mod vector;
 pub mod xml_common;
 
