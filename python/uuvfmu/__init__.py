@@ -1,8 +1,9 @@
-"""Python hosts for the uuv_plant / uuv_controller FMI 2.0 Co-Simulation FMUs.
+"""Python hosts for the uuv_plant / uuv_controller Co-Simulation FMUs (FMI 2.0 and FMI 3.0).
 
 Modules:
   names     variable-name resolution from each FMU's modelDescription.xml (one place for naming)
-  master    the Gauss-Seidel fmpy master of docs/ARCHITECTURE.md and the metrics
+  master    the Gauss-Seidel fmpy master of docs/ARCHITECTURE.md (FMU2Slave or FMU3Slave, by
+            each FMU's fmiVersion) and the metrics
   cosim     the same closed loop through OSP libcosim (libcosimpy), loaded from an SSP
   ssp       writing the closed-loop SSP (SystemStructure.ssd + resources/*.fmu)
   container writing the closed-loop FMU container with fmpy.container_fmu

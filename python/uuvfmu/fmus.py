@@ -1,4 +1,5 @@
-"""Locate the packaged FMUs (target/fmu/*.fmu, produced by scripts/build-fmus)."""
+"""Locate the packaged FMUs (produced by scripts/build-fmus): FMI 2.0 in target/fmu/*.fmu,
+FMI 3.0 in target/fmu/fmi3/*.fmu (same names, same shared library inside)."""
 from __future__ import annotations
 
 import os
@@ -10,6 +11,7 @@ PLANT = "uuv_plant.fmu"
 CONTROLLER = "uuv_controller.fmu"
 SSP = "closed_loop.ssp"
 CONTAINER = "closed_loop_container.fmu"
+FMI3_SUBDIR = "fmi3"
 
 
 def fmu_dir() -> Path:
@@ -30,3 +32,13 @@ def plant() -> Path:
 
 def controller() -> Path:
     return require(CONTROLLER)
+
+
+def plant3() -> Path:
+    """The FMI 3.0 plant, target/fmu/fmi3/uuv_plant.fmu."""
+    return require(f"{FMI3_SUBDIR}/{PLANT}")
+
+
+def controller3() -> Path:
+    """The FMI 3.0 controller, target/fmu/fmi3/uuv_controller.fmu."""
+    return require(f"{FMI3_SUBDIR}/{CONTROLLER}")

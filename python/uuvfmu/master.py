@@ -9,31 +9,54 @@ protocol" (Gauss-Seidel, controller first):
   the values of 1-2 are recorded at t_k; after the last step, steps 1-2 are done once more at
   t_N = N h and recorded (read, not stepped from): N + 1 samples t_0..t_N, like uuv::sim.
 
-Set-up per FMU: instantiate, setupExperiment(0, t_end), enterInitializationMode, set the
-parameters, exitInitializationMode.
+One loop (`_loop`), two slave adapters, chosen per FMU by its model description's fmiVersion:
+  * `_Fmi2Slave` (fmpy.fmi2.FMU2Slave): a vector is 5 scalar value references;
+    set-up instantiate, setupExperiment(0, t_end), enterInitializationMode, parameters,
+    exitInitializationMode.
+  * `_Fmi3Slave` (fmpy.fmi3.FMU3Slave): a vector is ONE array value reference holding 5 values
+    (e.g. fmi3GetFloat64([vr_eta, vr_eta_dot, vr_eta_ddot], nValues=15)); set-up
+    instantiate(visible=False, loggingOn=False, eventModeUsed=False, earlyReturnAllowed=False),
+    enterInitializationMode(startTime=0, stopTime=t_end), parameters, exitInitializationMode;
+    every fmi3DoStep's out-arguments are checked: eventHandlingNeeded, terminateSimulation and
+    earlyReturn false, lastSuccessfulTime == t_k + h (else `StepOutArgumentsError`).
+Both make the same calls in the same order with the same doubles (t_k = k*h, h), so an FMI 3.0
+run equals the FMI 2.0 run of the same FMUs bit for bit; a plant of one version and a
+controller of the other also work. fmpy raises FMICallException for any status above warning
+(an FMI 3.0 discard included: fmpy does not return the out-arguments then).
 
 Speed: each FMU is extracted once per process; the value-reference lists are precomputed and
-ordered so that one fmi2GetReal/fmi2SetReal per FMU and direction moves all vectors through
-preallocated ctypes buffers (the plant output buffer is passed unchanged as the controller's
-input buffer, the first 5 entries of the controller output buffer are tau).
+ordered so that one get/set call per FMU and direction moves all vectors through preallocated
+ctypes buffers (the plant output buffer is passed unchanged as the controller's input buffer,
+the first 5 entries of the controller output buffer are tau). The loop calls fmpy's raw ctypes
+functions (fmi2GetReal / fmi3GetFloat64, ...), which check the status like fmpy's wrappers,
+without their per-call list conversions.
 """
 from __future__ import annotations
 
 import atexit
 import ctypes
+import functools
 import math
 import shutil
 import time as _time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 from fmpy import extract
 from fmpy.fmi2 import FMU2Slave, fmi2Real, fmi2ValueReference, fmi2True
+from fmpy.fmi3 import FMU3Slave, fmi3Boolean, fmi3Float64, fmi3ValueReference
 
 from . import N_AXES, names
 
 _EXTRACTED: dict[str, str] = {}
+
+# the vectors moved by the loop's calls, in buffer order
+PLANT_OUTPUTS = ("eta", "eta_dot", "eta_ddot", "nu")      # first 3 = the controller's inputs
+CONTROLLER_INPUTS = ("eta", "eta_dot", "eta_ddot")
+CONTROLLER_OUTPUTS = ("tau", "e", "s", "eta_d")           # first = the plant's input
+PLANT_INPUTS = ("tau",)
 
 
 def _cleanup():
@@ -54,29 +77,176 @@ def extracted(fmu_path) -> str:
     return _EXTRACTED[key]
 
 
-def open_slave(fmu_path, instance_name: str) -> FMU2Slave:
+def open_slave(fmu_path, instance_name: str) -> FMU2Slave | FMU3Slave:
+    """An instantiated FMU2Slave or FMU3Slave, by the FMU's fmiVersion."""
     md = names.model_description(fmu_path)
-    slave = FMU2Slave(guid=md.guid, unzipDirectory=extracted(fmu_path),
-                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName=instance_name)
-    slave.instantiate()
+    cls = FMU3Slave if names.is_fmi3(fmu_path) else FMU2Slave
+    slave = cls(guid=md.guid, unzipDirectory=extracted(fmu_path),
+                modelIdentifier=md.coSimulation.modelIdentifier, instanceName=instance_name)
+    if cls is FMU3Slave:
+        slave.instantiate(visible=False, loggingOn=False, eventModeUsed=False, earlyReturnAllowed=False)
+    else:
+        slave.instantiate()
     return slave
 
 
-def set_values(slave: FMU2Slave, fmu_path, values: dict) -> None:
-    """Set {name: value} by the FMI type of each variable."""
+def set_values(slave: FMU2Slave | FMU3Slave, fmu_path, values: dict) -> None:
+    """Set {name: value} by the FMI type of each variable, one call per type.
+
+    FMI 3.0: an array variable takes a list of all its elements ({'eta_0': [0.0] * 5}, as
+    uuvfmu.scenario.expand gives it); FMI 2.0: scalars only ({'eta_0[1]': 0.0, ...})."""
     vs = names.variables(fmu_path)
-    groups = {"Real": ([], []), "Integer": ([], []), "Boolean": ([], [])}
+    fmi3 = isinstance(slave, FMU3Slave)
+    groups: dict[str, tuple[list, list]] = {}
     for nm, value in values.items():
         v = vs[nm]
-        t = "Integer" if v.type == "Enumeration" else v.type
-        groups[t][0].append(v.valueReference)
-        groups[t][1].append(names.coerce(v, value))
-    if groups["Real"][0]:
-        slave.setReal(*groups["Real"])
-    if groups["Integer"][0]:
-        slave.setInteger(*groups["Integer"])
-    if groups["Boolean"][0]:
-        slave.setBoolean(*groups["Boolean"])
+        t = v.type
+        if t == "Enumeration":
+            t = "Int64" if fmi3 else "Integer"
+        vrs, vals = groups.setdefault(t, ([], []))
+        vrs.append(v.valueReference)
+        if isinstance(value, (list, tuple, np.ndarray)):
+            if not fmi3 or tuple(v.shape or ()) != (len(value),):
+                raise ValueError(f"{Path(fmu_path).name}: '{nm}' takes {tuple(v.shape or ()) or 'a scalar'}, "
+                                 f"got {len(value)} values")
+            vals.extend(names.coerce(v, x) for x in value)
+        else:
+            vals.append(names.coerce(v, value))
+    order = ("Real", "Float64", "Float32", "Integer", "Int32", "Int64", "Boolean")   # reals first, as always
+    for t in sorted(groups, key=lambda t: order.index(t) if t in order else len(order)):
+        vrs, vals = groups[t]
+        setter = getattr(slave, f"set{t}", None)
+        if setter is None:
+            raise TypeError(f"{Path(fmu_path).name}: cannot set variables of type {t}")
+        setter(vrs, vals)
+
+
+class StepOutArgumentsError(RuntimeError):
+    """An fmi3DoStep returned OK (or warning) with out-arguments this master cannot handle: it
+    runs without event mode or early return, so each step must complete to t_k + h."""
+
+
+def check_step_out_arguments(instance: str, t: float, h: float, event_handling_needed: bool,
+                             terminate_simulation: bool, early_return: bool,
+                             last_successful_time: float) -> None:
+    """Raise StepOutArgumentsError unless the out-arguments of fmi3DoStep(t, h) say "complete":
+    all False and lastSuccessfulTime == t + h (exactly, as the FMU computes it)."""
+    if event_handling_needed or terminate_simulation or early_return or last_successful_time != t + h:
+        raise StepOutArgumentsError(
+            f"{instance}: fmi3DoStep(t = {t!r}, h = {h!r}) returned eventHandlingNeeded = "
+            f"{event_handling_needed}, terminateSimulation = {terminate_simulation}, earlyReturn = "
+            f"{early_return}, lastSuccessfulTime = {last_successful_time!r} (expected False, False, "
+            f"False, {t + h!r})")
+
+
+class _Slave:
+    """The loop's view of one FMU: initialize it, then get/set callables over preallocated
+    buffers (one FMI call each) and a step callable; a subclass per FMI version."""
+
+    fmi_version = ""
+
+    def __init__(self, fmu_path: str, instance_name: str):
+        self.fmu, self.name = fmu_path, instance_name
+        self.slave = open_slave(fmu_path, instance_name)
+
+    def initialize(self, t_end: float, values: dict) -> None:
+        raise NotImplementedError
+
+    def getter(self, bases, buf) -> Callable[[], object]:
+        """get(): all values of the vectors `bases` into buf[0:count], one call."""
+        raise NotImplementedError
+
+    def setter(self, bases, buf) -> Callable[[], object]:
+        """set(): buf[0:count] into the vectors `bases`, one call."""
+        raise NotImplementedError
+
+    def stepper(self, h: float) -> Callable[[float], None]:
+        """step(t_k): one doStep(t_k, h)."""
+        raise NotImplementedError
+
+    def terminate(self) -> None:
+        self.slave.terminate()
+
+    def free(self) -> None:
+        self.slave.freeInstance()
+
+
+class _Fmi2Slave(_Slave):
+    """The loop's view of an FMI 2.0 FMU (fmpy.fmi2.FMU2Slave, raw fmi2* ctypes functions)."""
+
+    fmi_version = "2.0"
+
+    def initialize(self, t_end: float, values: dict) -> None:
+        s = self.slave
+        s.setupExperiment(startTime=0.0, stopTime=t_end)
+        s.enterInitializationMode()
+        set_values(s, self.fmu, values)
+        s.exitInitializationMode()
+
+    def _refs(self, bases):
+        vrs, n_values = names.group_vrs(self.fmu, bases)
+        return (fmi2ValueReference * len(vrs))(*vrs), n_values
+
+    def getter(self, bases, buf) -> Callable[[], object]:
+        """get(): fmi2GetReal of the 5 scalar references of each vector into buf."""
+        vr, n = self._refs(bases)
+        return functools.partial(self.slave.fmi2GetReal, self.slave.component, vr, n, buf)
+
+    def setter(self, bases, buf) -> Callable[[], object]:
+        vr, n = self._refs(bases)
+        return functools.partial(self.slave.fmi2SetReal, self.slave.component, vr, n, buf)
+
+    def stepper(self, h: float) -> Callable[[float], None]:
+        """step(t_k): fmi2DoStep(t_k, h, noSetFMUStatePriorToCurrentPoint = true)."""
+        do_step, c = self.slave.fmi2DoStep, self.slave.component
+
+        def step(tk: float) -> None:
+            do_step(c, tk, h, fmi2True)
+        return step
+
+
+class _Fmi3Slave(_Slave):
+    """The loop's view of an FMI 3.0 FMU (fmpy.fmi3.FMU3Slave, raw fmi3* ctypes functions):
+    arrays move as arrays, one value reference per vector, nValues = the element count."""
+
+    fmi_version = "3.0"
+
+    def initialize(self, t_end: float, values: dict) -> None:
+        s = self.slave
+        s.enterInitializationMode(tolerance=None, startTime=0.0, stopTime=t_end)
+        set_values(s, self.fmu, values)
+        s.exitInitializationMode()
+
+    def _refs(self, bases):
+        vrs, n_values = names.group_vrs(self.fmu, bases)
+        return (fmi3ValueReference * len(vrs))(*vrs), len(vrs), n_values
+
+    def getter(self, bases, buf) -> Callable[[], object]:
+        """get(): fmi3GetFloat64([vr_a, vr_b, ...], nValues = all their elements) into buf."""
+        vr, n_vr, n = self._refs(bases)
+        return functools.partial(self.slave.fmi3GetFloat64, self.slave.component, vr, n_vr, buf, n)
+
+    def setter(self, bases, buf) -> Callable[[], object]:
+        vr, n_vr, n = self._refs(bases)
+        return functools.partial(self.slave.fmi3SetFloat64, self.slave.component, vr, n_vr, buf, n)
+
+    def stepper(self, h: float) -> Callable[[float], None]:
+        """step(t_k): fmi3DoStep(t_k, h, noSetFMUStatePriorToCurrentPoint = true), then the
+        out-arguments checked (check_step_out_arguments)."""
+        do_step, c, name = self.slave.fmi3DoStep, self.slave.component, self.name
+        event, terminate, early = fmi3Boolean(), fmi3Boolean(), fmi3Boolean()
+        last = fmi3Float64()
+        refs = (ctypes.byref(event), ctypes.byref(terminate), ctypes.byref(early), ctypes.byref(last))
+
+        def step(tk: float) -> None:
+            do_step(c, tk, h, True, *refs)
+            if event.value or terminate.value or early.value or last.value != tk + h:
+                check_step_out_arguments(name, tk, h, event.value, terminate.value, early.value, last.value)
+        return step
+
+
+def _adapter(fmu_path: str, instance_name: str) -> _Slave:
+    return (_Fmi3Slave if names.is_fmi3(fmu_path) else _Fmi2Slave)(fmu_path, instance_name)
 
 
 @dataclass
@@ -93,6 +263,7 @@ class Result:
     s: np.ndarray
     wall_time: float = 0.0
     metrics: dict = field(default_factory=dict)
+    fmi_version: str = "2.0"      # the FMUs' FMI version ("2.0", "3.0"; "2.0/3.0" = plant/controller)
 
 
 def _split_params(params):
@@ -112,7 +283,8 @@ def _split_params(params):
 def run_closed_loop(plant_fmu, controller_fmu, mode: int, t_end: float = 100.0, h: float = 1e-3,
                     params: dict | None = None, progress=None, progress_every: float = 10.0,
                     scenario: bool = True, coupling: str = "gauss-seidel") -> Result:
-    """Run the closed loop plant+controller with fmpy's FMU2Slave.
+    """Run the closed loop plant+controller with fmpy's FMU2Slave (FMI 2.0 FMUs) or FMU3Slave
+    (FMI 3.0 FMUs, e.g. target/fmu/fmi3/*.fmu), chosen per FMU by its fmiVersion.
 
     mode: controller `mode` (1 FTDSMC, 2 PD). params: extra parameter values (names as in the
     model descriptions; vectors may be given by base name, e.g. {'plant': {'eta_0': [...]}}).
@@ -125,7 +297,6 @@ def run_closed_loop(plant_fmu, controller_fmu, mode: int, t_end: float = 100.0, 
     """
     if coupling not in ("gauss-seidel", "jacobi"):
         raise ValueError(coupling)
-    jacobi = coupling == "jacobi"
     from . import scenario as sc
 
     plant_fmu, controller_fmu = str(plant_fmu), str(controller_fmu)
@@ -139,80 +310,81 @@ def run_closed_loop(plant_fmu, controller_fmu, mode: int, t_end: float = 100.0, 
 
     n_steps = int(round(t_end / h))
     n = N_AXES
-
-    # value references, ordered for single calls
-    p_out = sum((names.vector_vrs(plant_fmu, b) for b in ("eta", "eta_dot", "eta_ddot", "nu")), [])
-    p_tau = names.vector_vrs(plant_fmu, "tau")
-    c_in = sum((names.vector_vrs(controller_fmu, b) for b in ("eta", "eta_dot", "eta_ddot")), [])
-    c_out = sum((names.vector_vrs(controller_fmu, b) for b in ("tau", "e", "s", "eta_d")), [])
-
-    VR = fmi2ValueReference
-    p_out_vr = (VR * len(p_out))(*p_out)
-    p_tau_vr = (VR * n)(*p_tau)
-    c_in_vr = (VR * len(c_in))(*c_in)
-    c_out_vr = (VR * len(c_out))(*c_out)
-    p_buf = (fmi2Real * len(p_out))()
-    c_buf = (fmi2Real * len(c_out))()
-    p_arr = np.ctypeslib.as_array(p_buf)
-    c_arr = np.ctypeslib.as_array(c_buf)
-
     t = np.arange(n_steps + 1, dtype=float) * h
-    rec_p = np.empty((n_steps + 1, 4 * n))
-    rec_c = np.empty((n_steps + 1, 4 * n))
 
-    plant = open_slave(plant_fmu, "plant")
-    ctrl = open_slave(controller_fmu, "controller")
-    wall0 = _time.perf_counter()
+    plant = _adapter(plant_fmu, "plant")
     try:
-        for slave, fmu, comp in ((plant, plant_fmu, "plant"), (ctrl, controller_fmu, "controller")):
-            slave.setupExperiment(startTime=0.0, stopTime=t_end)
-            slave.enterInitializationMode()
-            set_values(slave, fmu, pv[comp])
-            slave.exitInitializationMode()
-
-        p_get, p_set, p_step = plant.fmi2GetReal, plant.fmi2SetReal, plant.fmi2DoStep
-        c_get, c_set, c_step = ctrl.fmi2GetReal, ctrl.fmi2SetReal, ctrl.fmi2DoStep
-        pc, cc = plant.component, ctrl.component
-        n_pout, n_cin, n_cout = len(p_out), len(c_in), len(c_out)
-        every = max(1, int(round(progress_every / h)))
-        for k in range(n_steps):
-            tk = k * h
-            p_get(pc, p_out_vr, n_pout, p_buf)          # 1. plant outputs at t_k
-            if jacobi and k > 0:                        #    (diagnostic: outputs of old inputs)
-                c_get(cc, c_out_vr, n_cout, c_buf)
-                c_set(cc, c_in_vr, n_cin, p_buf)
-            else:
-                c_set(cc, c_in_vr, n_cin, p_buf)        # 2. controller inputs (first 15 entries)
-                c_get(cc, c_out_vr, n_cout, c_buf)      #    controller outputs tau_k, e, s, eta_d
-            p_set(pc, p_tau_vr, n, c_buf)               # 3. tau_k (first 5 entries) on the plant
-            p_step(pc, tk, h, fmi2True)                 #    plant t_k -> t_k + h
-            c_step(cc, tk, h, fmi2True)                 # 4. controller t_k -> t_k + h
-            rec_p[k] = p_arr
-            rec_c[k] = c_arr
-            if progress is not None and (k + 1) % every == 0:
-                progress((k + 1) * h, _time.perf_counter() - wall0)
-        # the sample at t_N: steps 1-2 only
-        p_get(pc, p_out_vr, n_pout, p_buf)
-        c_set(cc, c_in_vr, n_cin, p_buf)
-        c_get(cc, c_out_vr, n_cout, c_buf)
-        rec_p[n_steps] = p_arr
-        rec_c[n_steps] = c_arr
-        wall = _time.perf_counter() - wall0
+        ctrl = _adapter(controller_fmu, "controller")
+    except BaseException:
+        plant.free()
+        raise
+    try:
+        plant.initialize(t_end, pv["plant"])
+        ctrl.initialize(t_end, pv["controller"])
+        rec_p, rec_c, wall = _loop(plant, ctrl, n_steps, h, coupling == "jacobi", progress, progress_every)
         plant.terminate()
         ctrl.terminate()
     finally:
         for s in (plant, ctrl):
             try:
-                s.freeInstance()
+                s.free()
             except Exception:
                 pass
 
+    versions = {plant.fmi_version, ctrl.fmi_version}
     r = Result(mode=mode, h=h, t=t,
                eta=rec_p[:, 0:n], eta_dot=rec_p[:, n:2 * n], nu=rec_p[:, 3 * n:4 * n],
                tau=rec_c[:, 0:n], e=rec_c[:, n:2 * n], s=rec_c[:, 2 * n:3 * n], eta_d=rec_c[:, 3 * n:4 * n],
-               wall_time=wall)
+               wall_time=wall,
+               fmi_version=plant.fmi_version if len(versions) == 1 else f"{plant.fmi_version}/{ctrl.fmi_version}")
     r.metrics = metrics(r.t, r.e, r.tau, t_end=t_end)
     return r
+
+
+def _loop(plant: _Slave, ctrl: _Slave, n_steps: int, h: float, jacobi: bool,
+          progress, progress_every: float) -> tuple[np.ndarray, np.ndarray, float]:
+    """The stepping loop of the protocol over two initialized adapters; returns the recorded
+    plant outputs (eta, eta_dot, eta_ddot, nu) and controller outputs (tau, e, s, eta_d) at
+    t_0..t_N, and the loop's wall time."""
+    n = N_AXES
+    p_buf = (fmi2Real * (len(PLANT_OUTPUTS) * n))()       # fmi2Real = fmi3Float64 = c_double
+    c_buf = (fmi2Real * (len(CONTROLLER_OUTPUTS) * n))()
+    p_arr = np.ctypeslib.as_array(p_buf)
+    c_arr = np.ctypeslib.as_array(c_buf)
+    rec_p = np.empty((n_steps + 1, len(p_arr)))
+    rec_c = np.empty((n_steps + 1, len(c_arr)))
+
+    p_get = plant.getter(PLANT_OUTPUTS, p_buf)            # plant outputs -> p_buf
+    c_set = ctrl.setter(CONTROLLER_INPUTS, p_buf)         # p_buf[0:15] -> controller inputs
+    c_get = ctrl.getter(CONTROLLER_OUTPUTS, c_buf)        # controller outputs -> c_buf
+    p_set = plant.setter(PLANT_INPUTS, c_buf)             # c_buf[0:5] = tau -> plant
+    p_step, c_step = plant.stepper(h), ctrl.stepper(h)
+
+    every = max(1, int(round(progress_every / h)))
+    wall0 = _time.perf_counter()
+    for k in range(n_steps):
+        tk = k * h
+        p_get()                             # 1. plant outputs at t_k
+        if jacobi and k > 0:                #    (diagnostic: outputs of old inputs)
+            c_get()
+            c_set()
+        else:
+            c_set()                         # 2. controller inputs (first 15 entries)
+            c_get()                         #    controller outputs tau_k, e, s, eta_d
+        p_set()                             # 3. tau_k (first 5 entries) on the plant
+        p_step(tk)                          #    plant t_k -> t_k + h
+        c_step(tk)                          # 4. controller t_k -> t_k + h
+        rec_p[k] = p_arr
+        rec_c[k] = c_arr
+        if progress is not None and (k + 1) % every == 0:
+            progress((k + 1) * h, _time.perf_counter() - wall0)
+    # the sample at t_N: steps 1-2 only
+    p_get()
+    c_set()
+    c_get()
+    rec_p[n_steps] = p_arr
+    rec_c[n_steps] = c_arr
+    return rec_p, rec_c, _time.perf_counter() - wall0
 
 
 # ---------------------------------------------------------------------------------------- metrics

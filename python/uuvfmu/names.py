@@ -2,6 +2,12 @@
 
 Every name the Python side uses is looked up here, so a renaming in the Rust adapters
 (e.g. `eta[1]` vs `eta_1`, `w` vs `omega_ref`) touches only this file.
+
+FMI 2.0 and FMI 3.0: in the FMI 2.0 FMUs a 5-vector is five scalar variables `x[1]`..`x[5]`
+(`vector_names`, `vector_vrs`); in the FMI 3.0 FMUs it is one array variable `x` with
+`<Dimension start="5"/>` and one value reference (`array_variable`). `group_vrs` gives, for
+either version, the value references and the value count of one get/set call over several
+vectors.
 """
 from __future__ import annotations
 
@@ -49,6 +55,40 @@ def vector_vrs(fmu_path, base: str, n: int = N_AXES) -> list[int]:
     return [vs[nm].valueReference for nm in vector_names(fmu_path, base, n)]
 
 
+def fmi_version(fmu_path) -> str:
+    """The model description's fmiVersion: "2.0" or "3.0"."""
+    return model_description(fmu_path).fmiVersion
+
+
+def is_fmi3(fmu_path) -> bool:
+    return fmi_version(fmu_path).startswith("3.")
+
+
+def array_variable(fmu_path, base: str, n: int = N_AXES):
+    """The FMI 3.0 array variable `base` of n elements (one value reference for all of them)."""
+    vs = variables(fmu_path)
+    v = vs.get(base)
+    if v is None:
+        candidates = sorted(nm for nm in vs if nm.startswith(base))
+        raise KeyError(f"{Path(fmu_path).name}: no array variable '{base}'; "
+                       f"names starting with '{base}': {candidates[:12]}")
+    shape = tuple(v.shape or ())
+    if shape != (n,):
+        raise KeyError(f"{Path(fmu_path).name}: '{base}' has shape {shape}, expected ({n},)")
+    return v
+
+
+def group_vrs(fmu_path, bases, n: int = N_AXES) -> tuple[list[int], int]:
+    """Value references of the vectors `bases` (in that order) for ONE get/set call, and how
+    many values that call moves: FMI 2.0 n scalar references per vector (count = their number),
+    FMI 3.0 one array reference per vector (count = n per array: nValues counts elements)."""
+    if is_fmi3(fmu_path):
+        vrs = [array_variable(fmu_path, b, n).valueReference for b in bases]
+        return vrs, n * len(vrs)
+    vrs = sum((vector_vrs(fmu_path, b, n) for b in bases), [])
+    return vrs, len(vrs)
+
+
 def scalar_name(fmu_path, name: str) -> str:
     vs = variables(fmu_path)
     for cand in ALIASES.get(name, (name,)):
@@ -86,11 +126,17 @@ def wiring(plant_fmu, controller_fmu) -> list[tuple[str, str, str, str]]:
     return conns
 
 
+FLOAT_TYPES = ("Real", "Float64", "Float32")
+INTEGER_TYPES = ("Integer", "Enumeration", "Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32",
+                 "Int64", "UInt64")
+
+
 def coerce(var, value):
-    """Python value of the FMI type of `var` (Real -> float, Integer/Enumeration -> int, Boolean -> bool)."""
-    if var.type == "Real":
+    """Python value of the FMI type of `var` (Real/Float64 -> float, Integer/Int32/Enumeration
+    -> int, Boolean -> bool)."""
+    if var.type in FLOAT_TYPES:
         return float(value)
-    if var.type in ("Integer", "Enumeration"):
+    if var.type in INTEGER_TYPES:
         return int(value)
     if var.type == "Boolean":
         if isinstance(value, str):

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import csv
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -53,6 +54,59 @@ def max_abs_diff(ref, h, t_other, eta_other):
     if len(k) == 0:
         return np.full(N_AXES, np.nan), 0
     return np.max(np.abs(x - ref.eta[k]), axis=0), len(k)
+
+
+COMPARED_BLOCKS = ("eta", "eta_dot", "nu", "eta_d", "e", "tau", "s")
+
+
+@dataclass
+class RunDifference:
+    """How two runs of the same scenario differ, per recorded signal (`COMPARED_BLOCKS`)."""
+    samples: int
+    same_time_grid: bool
+    bit_identical: dict       # block -> every sample has the same IEEE-754 bits (0.0 vs -0.0 counts)
+    max_abs_diff: dict        # block -> per-axis max |a - b| (N_AXES,)
+
+    @property
+    def all_bit_identical(self) -> bool:
+        return self.same_time_grid and all(self.bit_identical.values())
+
+    def max_abs(self) -> float:
+        """Largest |a - b| over every block, axis and sample."""
+        return max(float(np.max(d)) for d in self.max_abs_diff.values())
+
+
+def _same_bits(a: np.ndarray, b: np.ndarray) -> bool:
+    a, b = np.ascontiguousarray(a, dtype=np.float64), np.ascontiguousarray(b, dtype=np.float64)
+    return a.shape == b.shape and np.array_equal(a.view(np.uint64), b.view(np.uint64))
+
+
+def run_difference(a, b, blocks=COMPARED_BLOCKS) -> RunDifference:
+    """Compare two master Results (e.g. the FMI 3.0 run against the FMI 2.0 run) sample by
+    sample; no alignment, no tolerance: both must have the same time grid t_k = k h."""
+    if a.t.shape != b.t.shape:
+        raise ValueError(f"different sample counts: {len(a.t)} vs {len(b.t)}")
+    return RunDifference(
+        samples=len(a.t),
+        same_time_grid=_same_bits(a.t, b.t),
+        bit_identical={blk: _same_bits(getattr(a, blk), getattr(b, blk)) for blk in blocks},
+        max_abs_diff={blk: np.max(np.abs(getattr(a, blk) - getattr(b, blk)), axis=0) for blk in blocks},
+    )
+
+
+def write_run_differences(path, rows) -> Path:
+    """rows: [(controller, RunDifference)] -> CSV: controller, signal, samples, bit_identical,
+    max_abs_diff (over the axes) and max_abs_diff_<axis>."""
+    path = Path(path)
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["controller", "signal", "samples", "bit_identical", "max_abs_diff"]
+                   + [f"max_abs_diff_{ax}" for ax in AXES])
+        for name, d in rows:
+            for blk, m in d.max_abs_diff.items():
+                w.writerow([name, blk, d.samples, str(d.bit_identical[blk] and d.same_time_grid).lower(),
+                            f"{float(np.max(m)):.6e}"] + [f"{x:.6e}" for x in m])
+    return path
 
 
 def write_metrics(path, rows) -> Path:

@@ -27,16 +27,25 @@ PAPER = {
 
 
 def expand(fmu_path, params: dict, strict: bool = False) -> dict[str, object]:
-    """{'eta_0': [..5..], 'w': .01} -> {'eta_0[1]': 0.0, ..., 'omega_ref': 0.01}, typed by the FMU."""
+    """{'eta_0': [..5..], 'w': .01} -> {'eta_0[1]': 0.0, ..., 'omega_ref': 0.01}, typed by the FMU.
+
+    FMI 3.0 FMUs keep a vector whole: {'eta_0': [0.0, ..., 0.0]} (one array variable)."""
     vs = names.variables(fmu_path)
+    fmi3 = names.is_fmi3(fmu_path)
     out = {}
     for key, value in params.items():
         if isinstance(value, (list, tuple)):
             try:
-                vec = names.vector_names(fmu_path, key, len(value))
+                if fmi3:
+                    var = names.array_variable(fmu_path, key, len(value))
+                else:
+                    vec = names.vector_names(fmu_path, key, len(value))
             except KeyError:
                 if strict:
                     raise
+                continue
+            if fmi3:
+                out[key] = [names.coerce(var, v) for v in value]
                 continue
             for nm, v in zip(vec, value):
                 out[nm] = names.coerce(vs[nm], v)

@@ -1,9 +1,10 @@
 """Shared fixtures for the Python host tests.
 
-The FMUs come from scripts/build-fmus (target/fmu/*.fmu; $UUV_FMU_DIR overrides the folder).
-Nothing is skipped when they are missing: the fixtures fail with "run scripts/build-fmus".
-The two full 100 s fmpy runs (FTDSMC and PD) are session-scoped, so each runs once per session;
-their wall times are printed in the terminal summary.
+The FMUs come from scripts/build-fmus (target/fmu/*.fmu, FMI 3.0 in target/fmu/fmi3/*.fmu;
+$UUV_FMU_DIR overrides the folder). Nothing is skipped when they are missing: the fixtures fail
+with "run scripts/build-fmus". The full 100 s fmpy runs (FTDSMC and PD, through the FMI 2.0 and
+the FMI 3.0 FMUs) are session-scoped, so each runs once per session; their wall times are
+printed in the terminal summary.
 """
 from __future__ import annotations
 
@@ -40,6 +41,16 @@ def controller_fmu() -> Path:
     return _require(fmus.CONTROLLER)
 
 
+@pytest.fixture(scope="session")
+def plant3_fmu() -> Path:
+    return _require(f"{fmus.FMI3_SUBDIR}/{fmus.PLANT}")
+
+
+@pytest.fixture(scope="session")
+def controller3_fmu() -> Path:
+    return _require(f"{fmus.FMI3_SUBDIR}/{fmus.CONTROLLER}")
+
+
 def _run(plant_fmu, controller_fmu, mode, label):
     from uuvfmu.master import run_closed_loop
     w0 = time.perf_counter()
@@ -56,6 +67,16 @@ def ftdsmc_run(plant_fmu, controller_fmu):
 @pytest.fixture(scope="session")
 def pd_run(plant_fmu, controller_fmu):
     return _run(plant_fmu, controller_fmu, 2, "PD")
+
+
+@pytest.fixture(scope="session")
+def ftdsmc3_run(plant3_fmu, controller3_fmu):
+    return _run(plant3_fmu, controller3_fmu, 1, "FTDSMC, FMI 3.0 (FMU3Slave)")
+
+
+@pytest.fixture(scope="session")
+def pd3_run(plant3_fmu, controller3_fmu):
+    return _run(plant3_fmu, controller3_fmu, 2, "PD, FMI 3.0 (FMU3Slave)")
 
 
 @pytest.fixture(scope="session")
