@@ -1,9 +1,12 @@
 #!/usr/bin/env python3
 """The paper scenario (100 s, 1 ms) through the FMUs: FTDSMC (mode 1) and PD (mode 2) with the
-fmpy master, then the same FTDSMC loop through libcosim (SSP), fmpy.ssp (SSP) and fmpy's
-container FMU, compared with the fmpy run. Writes under --out (default results/):
+fmpy master on the FMI 2.0 FMUs, the same two runs on the FMI 3.0 FMUs (fmpy FMU3Slave) compared
+with them bit for bit, then the same FTDSMC loop through libcosim (SSP), fmpy.ssp (SSP) and
+fmpy's container FMU, compared with the fmpy run. Writes under --out (default results/):
 ftdsmc.csv, pd.csv, fig3_ftdsmc_trajectory.png, fig4_ftdsmc_error.png, fig5_pd_trajectory.png,
-fig6_pd_error.png, control_effort.png, metrics.csv, comparison.csv."""
+fig6_pd_error.png, control_effort.png, metrics.csv, comparison.csv (every host against the
+FMI 2.0 fmpy run of its controller: max |d eta| per axis) and fmi3_vs_fmi2.csv (per controller and signal: bit
+identical or not, max |difference|)."""
 import argparse
 import csv
 import sys
@@ -23,12 +26,35 @@ def progress(label):
     return cb
 
 
+def run_fmi3(name, mode, ref, t_end, h, every):
+    """The same run through the FMI 3.0 FMUs (fmpy FMU3Slave), compared with the FMI 2.0 run
+    `ref` sample by sample. Returns the comparison.csv row and the RunDifference (None if the
+    run failed)."""
+    label = f"fmpy FMU3Slave (FMI 3.0): {name.upper()}"
+    print(f"{name.upper()} (mode {mode}) through fmpy (FMI 3.0), {t_end:g} s at h = {h:g} s", flush=True)
+    w0 = time.perf_counter()
+    try:
+        r3 = run_closed_loop(fmus.plant3(), fmus.controller3(), mode, t_end=t_end, h=h,
+                             progress=progress(f"{name} fmi3"), progress_every=every)
+    except Exception as e:  # report, keep going
+        wall = time.perf_counter() - w0
+        print(f"  {name} fmi3: failed: {type(e).__name__}: {e}", flush=True)
+        return (label, [float("nan")] * 5, 0, wall, f"failed: {type(e).__name__}: {e}"), None
+    wall = time.perf_counter() - w0
+    d = results.run_difference(r3, ref)
+    print(f"  {name} fmi3: {len(r3.t)} steps in {r3.wall_time:.2f} s wall; equals the FMI 2.0 run bit for bit: "
+          f"{'yes' if d.all_bit_identical else 'NO'} (max |difference| {d.max_abs():.3e})", flush=True)
+    return (label, d.max_abs_diff["eta"], d.samples, wall, "ok"), d
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--t-end", type=float, default=100.0)
     ap.add_argument("--step", type=float, default=1e-3)
     ap.add_argument("--out", type=Path, default=REPO / "results")
-    ap.add_argument("--skip-hosts", action="store_true", help="only the fmpy master runs")
+    ap.add_argument("--skip-hosts", action="store_true",
+                    help="no libcosim / fmpy.ssp / container runs (the fmpy master runs only)")
+    ap.add_argument("--skip-fmi3", action="store_true", help="no FMI 3.0 runs")
     a = ap.parse_args(argv)
     out, h, t_end = a.out, a.step, a.t_end
     out.mkdir(parents=True, exist_ok=True)
@@ -36,12 +62,19 @@ def main(argv=None):
     every = min(10.0, t_end / 2) if t_end < 20 else 10.0
 
     runs = {}
+    comp_rows = []      # (host, max |d eta| per axis, samples, wall, status)
+    fmi3_rows = []      # (controller, RunDifference)
     for name, mode in (("ftdsmc", 1), ("pd", 2)):
-        print(f"{name.upper()} (mode {mode}) through fmpy, {t_end:g} s at h = {h:g} s", flush=True)
+        print(f"{name.upper()} (mode {mode}) through fmpy (FMI 2.0), {t_end:g} s at h = {h:g} s", flush=True)
         r = run_closed_loop(plant, ctrl, mode, t_end=t_end, h=h, progress=progress(name), progress_every=every)
         print(f"  {name}: {len(r.t)} steps in {r.wall_time:.2f} s wall", flush=True)
         results.write_csv(out / f"{name}.csv", r)
         runs[name] = r
+        if not a.skip_fmi3:
+            row, diff = run_fmi3(name, mode, r, t_end, h, every)
+            comp_rows.append(row)
+            if diff is not None:
+                fmi3_rows.append((name.upper(), diff))
 
     f, p = runs["ftdsmc"], runs["pd"]
     results.fig_trajectory(out / "fig3_ftdsmc_trajectory.png", f, "FTDSMC: desired (blue) vs actual (red dashed)")
@@ -55,7 +88,15 @@ def main(argv=None):
     print(results.metrics_table(rows))
     print()
 
-    comp_rows = []
+    if fmi3_rows:
+        results.write_run_differences(out / "fmi3_vs_fmi2.csv", fmi3_rows)
+        for label, d in fmi3_rows:
+            verdict = "bit for bit equal" if d.all_bit_identical else "DIFFERENT"
+            print(f"FMI 3.0 vs FMI 2.0, {label:<6}: {verdict} over {d.samples} samples "
+                  f"(max |difference| {d.max_abs():.3e}; "
+                  + ", ".join(f"{b} {'=' if d.bit_identical[b] else '!='}" for b in d.bit_identical) + ")")
+        print()
+
     if not a.skip_hosts:
         ssp_path = out / "closed_loop.ssp"
         cont_path = out / "closed_loop_container.fmu"

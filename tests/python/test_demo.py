@@ -1,4 +1,6 @@
-"""scripts/run_demo.py, short (5 s), writes every promised file."""
+"""scripts/run_demo.py, short (5 s), writes every promised file; its FMI 3.0 runs equal the
+FMI 2.0 runs bit for bit."""
+import csv
 import subprocess
 import sys
 
@@ -6,7 +8,7 @@ from conftest import REPO, timed
 
 FILES = ["ftdsmc.csv", "pd.csv", "fig3_ftdsmc_trajectory.png", "fig4_ftdsmc_error.png",
          "fig5_pd_trajectory.png", "fig6_pd_error.png", "control_effort.png", "metrics.csv",
-         "comparison.csv"]
+         "comparison.csv", "fmi3_vs_fmi2.csv"]
 
 
 def test_demo_short(tmp_path, plant_fmu, controller_fmu):
@@ -22,4 +24,12 @@ def test_demo_short(tmp_path, plant_fmu, controller_fmu):
     header = (out / "ftdsmc.csv").read_text().splitlines()[0].split(",")
     assert header[0] == "t" and {"eta_d_1", "eta_5", "e_3", "tau_2", "s_4"} <= set(header)
     comp = (out / "comparison.csv").read_text().splitlines()
-    assert len(comp) == 4, comp       # header + libcosim + fmpy.ssp + container
+    assert len(comp) == 6, comp       # header + FMI 3.0 FTDSMC, PD + libcosim + fmpy.ssp + container
+    assert "bit for bit equal" in p.stdout and "DIFFERENT" not in p.stdout, p.stdout[-3000:]
+    with open(out / "fmi3_vs_fmi2.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert {r["controller"] for r in rows} == {"FTDSMC", "PD"}
+    assert {"eta", "tau", "e", "s"} <= {r["signal"] for r in rows}
+    for r in rows:
+        assert r["bit_identical"] == "true" and float(r["max_abs_diff"]) == 0.0, r
+        assert int(r["samples"]) == 5001, r
