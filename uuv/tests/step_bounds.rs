@@ -146,6 +146,14 @@ fn messages_name_the_bound_and_the_step() {
     );
     let msg = b.check(1e300).unwrap_err();
     assert!(msg.starts_with("h = 1e300 s exceeds"), "{msg}");
+    // steps one ulp apart (fmpy's h = t_(k+1) - t_k) give one message, logged once
+    let h = 0.128_f64;
+    let msg = b.check(h).unwrap_err();
+    assert!(msg.starts_with("h = 0.128 s exceeds"), "{msg}");
+    for ulps in [-2i64, -1, 1, 2] {
+        let near = f64::from_bits((h.to_bits() as i64 + ulps) as u64);
+        assert_eq!(b.check(near).unwrap_err(), msg);
+    }
     let msg = bound(&Controller::Pd(Pd::default()))
         .check(0.01)
         .unwrap_err();

@@ -56,7 +56,10 @@ impl StepBound {
     #[cold]
     #[inline(never)]
     fn exceeded(&self, h: f64) -> String {
-        format!("h = {} s exceeds {self}", Num(h))
+        // h to 12 significant digits: a master whose steps differ by the rounding of its time
+        // arithmetic (fmpy's h = t_(k+1) - t_k) gets one message, which FMUs log once.
+        let h12: f64 = format!("{h:.11e}").parse().unwrap_or(h);
+        format!("h = {} s exceeds {self}", Num(h12))
     }
 }
 
