@@ -134,7 +134,7 @@ pub fn readme_name(t: fmu_core::VarType, vr: u32, n: u32, base: &str) -> String 
 /// `dir` (the FMU crate's describe binary calls it; `scripts/build-fmus` packs them).
 pub fn write_fmu_files<M: Fmi2Export>(dir: &std::path::Path) -> std::io::Result<()> {
     let x = M::fmi2_xml();
-    let html = M::description().to_html("FMI 2.0", "GUID", x.guid());
+    let html = M::description().to_html("FMI 2.0", "GUID", x.guid(), None);
     fmu_core::generated::write_fmu_files(x.xml(), &html, dir)
 }
 

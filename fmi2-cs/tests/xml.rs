@@ -127,7 +127,7 @@ fn guid_is_content_derived_and_reproducible() {
 #[test]
 fn documentation() {
     let md = Toy::description();
-    let html = md.to_html("FMI 2.0", "GUID", Toy::fmi2_xml().guid());
+    let html = md.to_html("FMI 2.0", "GUID", Toy::fmi2_xml().guid(), None);
     assert!(html.contains("<td><code>T</code></td><td>parameter</td><td>Real</td><td>s</td><td>1.0</td><td>&gt; 0</td><td></td><td>Time constant (&gt; 0)</td>"), "{html}");
     assert!(html.contains("logToy"));
     let mdt = md.to_markdown_table();

@@ -99,7 +99,12 @@ pub fn readme_name(t: fmu_core::VarType, vr: u32, n: u32, base: &str) -> String 
 /// `dir` (the FMU crate's describe binary calls it; `scripts/build-fmus` packs them).
 pub fn write_fmu_files<M: Fmi3Export>(dir: &std::path::Path) -> std::io::Result<()> {
     let x = M::fmi3_xml();
-    let html = M::description().to_html("FMI 3.0", "Instantiation token", x.token());
+    let html = M::description().to_html(
+        "FMI 3.0",
+        "Instantiation token",
+        x.token(),
+        Some(readme_name),
+    );
     fmu_core::generated::write_fmu_files(x.xml(), &html, dir)
 }
 

@@ -10,8 +10,15 @@ pub type ReadmeName = fn(VarType, u32, u32, &str) -> String;
 impl ModelDescription {
     /// A self-contained HTML documentation page (for the .fmu's `documentation/index.html`)
     /// of the FMU that `standard` (e.g. "FMI 2.0") exports with `token_label` (e.g. "GUID")
-    /// `token`.
-    pub fn to_html(&self, standard: &str, token_label: &str, token: &str) -> String {
+    /// `token`. The variables are listed one row per scalar, or, with `arrays`, one row per
+    /// variable of a version that writes vectors as arrays, named by `arrays`.
+    pub fn to_html(
+        &self,
+        standard: &str,
+        token_label: &str,
+        token: &str,
+        arrays: Option<ReadmeName>,
+    ) -> String {
         let e = html_escape;
         let mut s = String::new();
         s.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
@@ -67,17 +74,31 @@ impl ModelDescription {
                 s.push_str("</ul>\n");
             }
         }
-        s.push_str("<h2>Variables</h2>\n<table>\n<tr><th>Name</th><th>Causality</th><th>Type</th><th>Unit</th><th>Start</th><th>Min</th><th>Max</th><th>Description</th></tr>\n");
-        for row in self.rows() {
-            s.push_str("<tr>");
-            for (i, c) in row.iter().enumerate() {
-                if i == 0 {
-                    s.push_str(&format!("<td><code>{}</code></td>", e(c)));
-                } else {
-                    s.push_str(&format!("<td>{}</td>", e(c)));
+        match arrays {
+            None => {
+                s.push_str("<h2>Variables</h2>\n<table>\n<tr><th>Name</th><th>Causality</th><th>Type</th><th>Unit</th><th>Start</th><th>Min</th><th>Max</th><th>Description</th></tr>\n");
+                for row in self.rows() {
+                    s.push_str("<tr>");
+                    for (i, c) in row.iter().enumerate() {
+                        if i == 0 {
+                            s.push_str(&format!("<td><code>{}</code></td>", e(c)));
+                        } else {
+                            s.push_str(&format!("<td>{}</td>", e(c)));
+                        }
+                    }
+                    s.push_str("</tr>\n");
                 }
             }
-            s.push_str("</tr>\n");
+            Some(name) => {
+                s.push_str("<h2>Variables</h2>\n<p>Vectors are arrays, elements indexed surge/x, sway/y, heave/z, pitch/theta, yaw/psi; units, start values and bounds are listed per element where they differ.</p>\n<table>\n<tr><th>Name</th><th>Causality</th><th>Unit</th><th>Start</th><th>Min</th><th>Max</th><th>Description</th></tr>\n");
+                for row in self.summary_rows(&[("Name", name)]) {
+                    s.push_str("<tr>");
+                    for c in &row {
+                        s.push_str(&format!("<td>{}</td>", inline_code(&e(c))));
+                    }
+                    s.push_str("</tr>\n");
+                }
+            }
         }
         s.push_str("</table>\n<h2>Log categories</h2>\n<table>\n<tr><th>Category</th><th>Description</th></tr>\n");
         for (n, d) in &self.log_categories {
@@ -118,6 +139,26 @@ impl ModelDescription {
     /// how it names (type, first vr, element count, base name) -- see
     /// `fmi2_cs::readme_name` and `fmi3_cs::readme_name`.
     pub fn to_markdown_summary(&self, names: &[(&str, ReadmeName)]) -> String {
+        let mut s = String::from("|");
+        for (title, _) in names {
+            s.push_str(&format!(" {title} |"));
+        }
+        s.push_str(" Causality | Unit | Start | Min | Max | Description |\n|");
+        s.push_str(&"---|".repeat(names.len() + 6));
+        s.push('\n');
+        for cells in self.summary_rows(names) {
+            s.push('|');
+            for c in cells {
+                s.push_str(&format!(" {} |", c.replace('|', "\\|")));
+            }
+            s.push('\n');
+        }
+        s
+    }
+
+    /// The rows of [`Self::to_markdown_summary`]: the name cells, then causality, unit,
+    /// start, min, max and description.
+    fn summary_rows(&self, names: &[(&str, ReadmeName)]) -> Vec<Vec<String>> {
         fn fold(values: Vec<&str>) -> String {
             if values.iter().all(|v| *v == values[0]) {
                 values[0].to_owned()
@@ -126,13 +167,7 @@ impl ModelDescription {
             }
         }
         let rows = self.rows();
-        let mut s = String::from("|");
-        for (title, _) in names {
-            s.push_str(&format!(" {title} |"));
-        }
-        s.push_str(" Causality | Unit | Start | Min | Max | Description |\n|");
-        s.push_str(&"---|".repeat(names.len() + 6));
-        s.push('\n');
+        let mut out = Vec::new();
         let mut i = 0;
         while i < rows.len() {
             let v = &self.variables[i];
@@ -177,14 +212,10 @@ impl ModelDescription {
                 column(6),
                 common,
             ]);
-            s.push('|');
-            for c in cells {
-                s.push_str(&format!(" {} |", c.replace('|', "\\|")));
-            }
-            s.push('\n');
+            out.push(cells);
             i += n;
         }
-        s
+        out
     }
 
     fn rows(&self) -> Vec<[String; 8]> {
