@@ -14,17 +14,25 @@ pub struct StateMagic {
     pub bytes: &'static [u8; 8],
     /// "FMI 2.0" or "FMI 3.0".
     pub version: &'static str,
+    /// What this version calls the token that names the FMU ("GUID", "instantiation token").
+    pub token: &'static str,
+    /// The front end that writes these blobs ("fmi2-cs", "fmi3-cs"), named in messages.
+    pub front_end: &'static str,
 }
 
 /// The FMI 2.0 front end's magic (the format's original one).
 pub const FMI2_MAGIC: StateMagic = StateMagic {
     bytes: b"FMI2CSst",
     version: "FMI 2.0",
+    token: "GUID",
+    front_end: "fmi2-cs",
 };
 /// The FMI 3.0 front end's magic.
 pub const FMI3_MAGIC: StateMagic = StateMagic {
     bytes: b"FMI3CSst",
     version: "FMI 3.0",
+    token: "instantiation token",
+    front_end: "fmi3-cs",
 };
 /// Version of the serialized FMU state format (2: trailing FNV-1a checksum; 3: the setup
 /// flag and the previous communication point).
@@ -84,7 +92,10 @@ pub fn deserialize_state<S: serde::de::DeserializeOwned>(
                 "serialized FMU state of the {} version of an FMU: this FMU is its {} version",
                 other.version, magic.version
             )),
-            None => err("not a serialized FMU state of an fmi2-cs FMU (wrong magic bytes)".into()),
+            None => err(format!(
+                "not a serialized FMU state of an {} FMU (wrong magic bytes)",
+                magic.front_end
+            )),
         };
     }
     let version = u32::from_le_bytes(take(&mut b, 4, "version")?.try_into().unwrap_or_default());
@@ -93,15 +104,16 @@ pub fn deserialize_state<S: serde::de::DeserializeOwned>(
             "serialized FMU state format version {version} is not supported (expected {STATE_FORMAT_VERSION})"
         ));
     }
+    let token = magic.token;
     let glen = u32::from_le_bytes(
-        take(&mut b, 4, "GUID length")?
+        take(&mut b, 4, &format!("{token} length"))?
             .try_into()
             .unwrap_or_default(),
     );
-    let guid = take(&mut b, glen as usize, "GUID")?;
+    let guid = take(&mut b, glen as usize, token)?;
     if guid != guid_expected.as_bytes() {
         return err(format!(
-            "serialized FMU state belongs to another FMU (GUID {} instead of {guid_expected})",
+            "serialized FMU state belongs to another FMU ({token} {} instead of {guid_expected})",
             String::from_utf8_lossy(guid),
         ));
     }

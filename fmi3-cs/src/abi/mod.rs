@@ -149,9 +149,26 @@ pub(crate) unsafe fn with_instance<M: Fmi3Export>(
 fn illegal_call_sequence<M: Fmi3Export>(inst: &Instance<M>, func: &str) -> fmi3Status {
     inst.log_status(
         Status::Error,
-        &format!("{func}: illegal call sequence (state {:?})", inst.machine()),
+        &format!(
+            "{func}: illegal call sequence (state {})",
+            state_name(inst.machine())
+        ),
     );
     ERROR
+}
+
+/// FMI 3.0's name of a core state (the core's StepComplete is FMI 3.0's Step Mode; FMI 2.0's
+/// StepFailed and StepCanceled are never entered).
+pub(crate) fn state_name(s: MachineState) -> &'static str {
+    match s {
+        MachineState::Instantiated => "Instantiated",
+        MachineState::InitializationMode => "Initialization Mode",
+        MachineState::StepComplete => "Step Mode",
+        MachineState::StepFailed | MachineState::StepCanceled => "Step Mode (FMI 2.0 only)",
+        MachineState::Terminated => "Terminated",
+        MachineState::Error => "Error (after a model error)",
+        MachineState::Fatal => "Fatal",
+    }
 }
 
 #[cold]
@@ -281,8 +298,12 @@ pub unsafe fn instantiate_co_simulation<M: Fmi3Export>(
             );
             ptr::null_mut()
         };
-        if name.is_empty() {
-            return fail("the instance name is NULL or empty".into());
+        if name.to_bytes().iter().all(u8::is_ascii_whitespace) {
+            return fail(
+                "the instance name is NULL, empty or only white space (FMI 3.0 requires a \
+                 character that is not a white space)"
+                    .into(),
+            );
         }
         let ours = M::fmi3().xml.token();
         match cstr(token) {

@@ -64,7 +64,8 @@ pub unsafe fn set_fmu_state<M: Fmi3Export>(c: fmi3Instance, state: fmi3FMUState)
     }
 }
 
-/// `fmi3FreeFMUState`: frees `*state` and sets it to NULL (a NULL `*state` is a no-op).
+/// `fmi3FreeFMUState`: frees `*state` and sets it to NULL. A NULL `state` or `*state` is a
+/// no-op ("If a null pointer is provided, the call is ignored", FMI 3.0 section 2.2.6.4).
 ///
 /// # Safety
 /// See the module docs.
@@ -80,7 +81,7 @@ pub unsafe fn free_fmu_state<M: Fmi3Export>(
             const { allowed::of("fmi3FreeFMUState") },
             |_| {
                 if state.is_null() {
-                    return Err(Failure::Error("NULL FMUState pointer".into()));
+                    return Ok(Status::Ok);
                 }
                 // SAFETY: `state` is non-NULL and points to the host's fmi3FMUState variable.
                 let p = (*state).cast::<Dynamic<<M as Model>::State>>();

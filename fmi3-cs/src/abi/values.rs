@@ -9,7 +9,7 @@ use crate::Fmi3Export;
 use crate::machine::allowed;
 use crate::sys::{fmi3Boolean, fmi3Float64, fmi3Instance, fmi3Int32, fmi3Status, fmi3String};
 use crate::vrs::{TIME_VR, Target, type_name};
-use fmu_core::{Failure, Instance, Status, VarType, err};
+use fmu_core::{Failure, FmiBool, Instance, Status, VarType, err};
 use std::ffi::CStr;
 
 /// Calls up to this many core elements go through a buffer on the stack (no allocation).
@@ -42,9 +42,19 @@ fn wrong_vr<M: Fmi3Export>(t: VarType, vr: u32) -> Failure {
             .to_owned(),
     };
     Failure::Error(format!(
-        "value reference {vr} is not a {} variable: {what}",
-        type_name(t)
+        "value reference {vr} is not {} variable: {what}",
+        with_article(type_name(t))
     ))
+}
+
+/// "a Float64", "an Int32": the type name with its indefinite article.
+fn with_article(type_name: &str) -> String {
+    let article = if type_name.starts_with("Int") {
+        "an"
+    } else {
+        "a"
+    };
+    format!("{article} {type_name}")
 }
 
 /// The number of values FMI 3.0 vrs `vrs` of type `t` hold (`time` counts as one Float64).
@@ -196,7 +206,7 @@ pub unsafe fn set_float64<M: Fmi3Export>(
 }
 
 macro_rules! scalar_get_set {
-    ($get:ident, $set:ident, $gname:literal, $sname:literal, $t:ty, $vt:expr, $core_get:ident, $core_set:ident) => {
+    ($get:ident, $set:ident, $gname:literal, $sname:literal, $t:ty, $read:ty, $vt:expr, $core_get:ident, $core_set:ident) => {
         #[doc = concat!("`", $gname, "`")]
         ///
         /// # Safety
@@ -234,7 +244,10 @@ macro_rules! scalar_get_set {
             // SAFETY: forwarded contract; the arrays have `nvr` and `n_values` elements.
             unsafe {
                 with_instance::<M>(c, $sname, const { allowed::of($sname) }, move |i| {
-                    let (Some(vrs), Some(x)) = (slice(vr, nvr), slice(values, n_values)) else {
+                    // (`$read`: how the values are read; `$t` itself for most types)
+                    let (Some(vrs), Some(x)) =
+                        (slice(vr, nvr), slice(values.cast::<$read>(), n_values))
+                    else {
                         return null_array();
                     };
                     with_elements::<M>($vt, vrs, x.len(), |e| i.$core_set(e, x))
@@ -244,11 +257,29 @@ macro_rules! scalar_get_set {
     };
 }
 
+/// An `fmi3Boolean` as the host wrote it: one byte, read as such. A C `bool` holds 0 or 1,
+/// but a host that fills the array through a `uint8_t` buffer (Python's ctypes, say) may pass
+/// any byte, and reading a byte other than 0 or 1 as a Rust `bool` is undefined behaviour:
+/// any non-zero byte is true (as any non-zero `fmi2Boolean` is).
+#[derive(Clone, Copy)]
+#[repr(transparent)]
+struct HostBool(u8);
+
+impl FmiBool for HostBool {
+    fn from_bool(b: bool) -> Self {
+        HostBool(u8::from(b))
+    }
+    fn to_bool(self) -> bool {
+        self.0 != 0
+    }
+}
+
 scalar_get_set!(
     get_int32,
     set_int32,
     "fmi3GetInt32",
     "fmi3SetInt32",
+    fmi3Int32,
     fmi3Int32,
     VarType::Integer,
     get_integer,
@@ -260,6 +291,7 @@ scalar_get_set!(
     "fmi3GetBoolean",
     "fmi3SetBoolean",
     fmi3Boolean,
+    HostBool,
     VarType::Boolean,
     get_boolean,
     set_boolean
@@ -356,8 +388,9 @@ pub unsafe fn no_such_type<M: Fmi3Export>(
             match vrs.first() {
                 None => Ok(Status::Ok),
                 Some(vr) => err(format!(
-                    "value reference {vr} is not a {type_name} variable: this FMU has no \
-                     {type_name} variables"
+                    "value reference {vr} is not {} variable: this FMU has no {type_name} \
+                     variables",
+                    with_article(type_name)
                 )),
             }
         })
