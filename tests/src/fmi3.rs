@@ -114,6 +114,19 @@ pub const FMI3_FUNCTIONS: [&str; 75] = [
     "fmi3ActivateModelPartition",
 ];
 
+/// Name of a status code under FMI 3.0 (`fmi3OK`, ...: the numbers are FMI 2.0's), for
+/// messages.
+pub fn status_name3(s: Status) -> &'static str {
+    match s {
+        OK => "fmi3OK",
+        WARNING => "fmi3Warning",
+        DISCARD => "fmi3Discard",
+        ERROR => "fmi3Error",
+        FATAL => "fmi3Fatal",
+        _ => "<invalid fmi3Status>",
+    }
+}
+
 /// The capturing FMI 3.0 logger. Never panics (it runs inside FMU calls).
 unsafe extern "C" fn capture(
     env: sys::fmi3InstanceEnvironment,
@@ -272,6 +285,23 @@ impl Fmu3 {
             .get(&vr)
             .unwrap_or_else(|| panic!("{}: no variable with vr {vr}", self.0.id))
     }
+    /// The value references of every variable of core type `t` (`time` excluded), ascending.
+    pub fn variables(&self, t: VarType) -> Vec<u32> {
+        let block = fmi3_vr(t, 0);
+        let mut v: Vec<u32> = self
+            .0
+            .lens
+            .keys()
+            .copied()
+            .filter(|&vr| vr >= block && vr < block + fmi3_cs::vrs::BLOCK)
+            .collect();
+        v.sort_unstable();
+        v
+    }
+    /// The number of values of all variables of core type `t` (`time` excluded).
+    pub fn value_count(&self, t: VarType) -> usize {
+        self.variables(t).iter().map(|&vr| self.len_of(vr)).sum()
+    }
     /// The FMI 3.0 value references that hold the core elements `first .. first + n` of type
     /// `t`; panics unless they are whole variables.
     pub fn vrs_of_elements(&self, t: VarType, first: u32, n: usize) -> Vec<u32> {
@@ -292,8 +322,10 @@ impl Fmu3 {
             name: Some(name.to_owned()),
             token: Some(self.token().to_owned()),
             resource_path: Some(self.0.resource_path.to_str().expect("UTF-8").to_owned()),
+            visible: false,
             logging_on: false,
             event_mode_used: false,
+            early_return_allowed: false,
             required_intermediate: Vec::new(),
             logger: true,
         }
@@ -327,10 +359,10 @@ impl Fmu3 {
                 p(&name),
                 p(&token),
                 p(&res),
-                false,
+                args.visible,
                 args.logging_on,
                 args.event_mode_used,
-                false,
+                args.early_return_allowed,
                 args.required_intermediate.as_ptr(),
                 args.required_intermediate.len(),
                 log.env(),
@@ -397,8 +429,10 @@ pub struct Instantiate3Args {
     pub name: Option<String>,
     pub token: Option<String>,
     pub resource_path: Option<String>,
+    pub visible: bool,
     pub logging_on: bool,
     pub event_mode_used: bool,
+    pub early_return_allowed: bool,
     pub required_intermediate: Vec<u32>,
     /// Pass the capturing logger (false: a NULL `logMessage`).
     pub logger: bool,
@@ -490,14 +524,19 @@ impl Instance3 {
     pub fn log(&self) -> &Log {
         &self.log
     }
+    /// The instance name it was instantiated with.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
     /// Panics with the log unless `status` is OK.
+    #[track_caller]
     pub fn expect_ok(&self, status: Status, what: &str) {
         assert_eq!(
             status,
             OK,
             "{}: {what} returned {}:\n{}",
             self.name,
-            status_name(status),
+            status_name3(status),
             self.log.dump()
         );
     }

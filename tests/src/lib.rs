@@ -328,6 +328,11 @@ impl Log {
     pub fn clear(&self) {
         lock(&self.msgs).clear();
     }
+    /// Appends messages received elsewhere (a test that moves another instance's messages
+    /// into the log it checks).
+    pub fn extend(&self, msgs: impl IntoIterator<Item = Msg>) {
+        lock(&self.msgs).extend(msgs);
+    }
     /// The message texts.
     pub fn texts(&self) -> Vec<String> {
         lock(&self.msgs)
@@ -386,6 +391,7 @@ pub fn stray_messages() -> Vec<Msg> {
 
 pub mod fmi2;
 pub mod fmi3;
+pub mod misuse;
 pub use fmi2::*;
 
 // ---- the closed-loop master -------------------------------------------------------------
