@@ -216,4 +216,3 @@ impl StringVar {
         self
     }
 }
-
