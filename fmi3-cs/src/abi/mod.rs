@@ -414,10 +414,12 @@ simple!(
     reset
 );
 
-/// `fmi3DoStep`: no event mode and no early return, so on every return
-/// `eventHandlingNeeded` and `earlyReturn` are false; `terminateSimulation` is true after a
-/// discarded step (the FMU cannot continue from here; its state is the last good one) or a
-/// model error; `lastSuccessfulTime` is `t + h` after a step, else the instance time.
+/// `fmi3DoStep`: no event mode and no early return, so on every return (with four non-NULL
+/// out-pointers, including the refusal of a call in the wrong state and a panic inside the
+/// step) `eventHandlingNeeded` and `earlyReturn` are false; `terminateSimulation` is true
+/// after a discarded step (the FMU cannot continue from here; its state is the last good
+/// one), a model error, a panic, or in the Terminated, Error or Fatal state;
+/// `lastSuccessfulTime` is `t + h` after a step, else the instance time.
 ///
 /// # Safety
 /// See the module docs; the four out-pointers are NULL or point to writable variables.
@@ -432,28 +434,54 @@ pub unsafe fn do_step<M: Fmi3Export>(
     early_return: *mut fmi3Boolean,
     last_successful_time: *mut fmi3Float64,
 ) -> fmi3Status {
+    let out = !(event_handling_needed.is_null()
+        || terminate_simulation.is_null()
+        || early_return.is_null()
+        || last_successful_time.is_null());
+    // SAFETY (every write through the four pointers): `out` says they are non-NULL; they are
+    // writable (contract).
+    let write = |i: &Instance<M>, discarded: bool| unsafe {
+        if out {
+            *event_handling_needed = false;
+            *early_return = false;
+            *terminate_simulation = discarded
+                || matches!(
+                    i.machine(),
+                    MachineState::Error | MachineState::Fatal | MachineState::Terminated
+                );
+            *last_successful_time = i.d.last_successful_time;
+        }
+    };
+    let mut written = false;
     // SAFETY: forwarded contract.
-    unsafe {
+    let status = unsafe {
         with_instance::<M>(c, "fmi3DoStep", const { allowed::of("fmi3DoStep") }, |i| {
-            if event_handling_needed.is_null()
-                || terminate_simulation.is_null()
-                || early_return.is_null()
-                || last_successful_time.is_null()
-            {
+            if !out {
                 return Err(Failure::Error(
                     "NULL out-argument: eventHandlingNeeded, terminateSimulation, earlyReturn \
                      and lastSuccessfulTime must each point to a variable"
                         .into(),
                 ));
             }
+            // Defined before the model runs: a panic inside it returns fmi3Fatal.
+            write(i, true);
+            written = true;
             let r = i.do_step(current_communication_point, communication_step_size);
-            // SAFETY: the four pointers are non-NULL (checked) and writable (contract).
-            *event_handling_needed = false;
-            *early_return = false;
-            *terminate_simulation =
-                matches!(r, Err(Failure::Discard(_))) || i.machine() == MachineState::Error;
-            *last_successful_time = i.d.last_successful_time;
+            write(i, matches!(r, Err(Failure::Discard(_))));
             r
         })
+    };
+    if out && !written {
+        // Refused (wrong state, Fatal included; `with_instance` logged why): the
+        // out-arguments are written all the same, so a C host that reads them after
+        // fmi3Error reads defined values. (Nothing to do for a NULL instance.)
+        // SAFETY: forwarded contract; every state is allowed and nothing is logged.
+        unsafe {
+            with_instance::<M>(c, "fmi3DoStep", allowed::ANY, |i| {
+                write(i, false);
+                Ok(Status::Ok)
+            });
+        }
     }
+    status
 }
