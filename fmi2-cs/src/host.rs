@@ -38,7 +38,8 @@
 //! The instance's logger is fmi-sys's C logger (`callback_logger_handler`), which forwards
 //! every message to the [`log`](https://docs.rs/log) facade (dropped unless the test
 //! installs a logger). [`CountingAllocator`] is a global allocator that counts allocations
-//! per thread, for "this call does not allocate" tests.
+//! per thread, for "this call does not allocate" tests; `fmi3_cs::host` re-exports it (and
+//! [`allocations`]), so a test binary that drives both APIs has one allocator and one counter.
 
 use crate::sys::{self, fmi2Boolean, fmi2CallbackFunctions, fmi2Component, fmi2Status};
 use crate::{Fmi2Export as Fmi2Model, abi};

@@ -1,7 +1,9 @@
-//! No heap allocation in fmi2SetReal, fmi2DoStep and fmi2GetReal of the real controller
-//! model (FTDSMC and PD) after the first step: the in-process host `fmi2_cs::host` calls the
-//! same `fmi2_cs::abi` functions the exported `fmi2*` symbols forward to, under a counting
-//! global allocator. (The packaged .so allocates through libc malloc, which a host's
+//! No heap allocation in fmi2SetReal, fmi2DoStep and fmi2GetReal, and in fmi3SetFloat64,
+//! fmi3GetFloat64 and fmi3DoStep, of the real controller model (FTDSMC and PD) after the
+//! first step (logging off): the in-process hosts `fmi2_cs::host` and `fmi3_cs::host` call
+//! the same `fmi2_cs::abi` / `fmi3_cs::abi` functions the exported `fmi2*` / `fmi3*` symbols
+//! forward to, under a counting global allocator (one for both: `fmi3_cs::host` re-exports
+//! `fmi2_cs::host`'s). (The packaged .so allocates through libc malloc, which a host's
 //! `#[global_allocator]` cannot see: hence this in-process test.)
 
 use fmi2_cs::host::{CountingAllocator, HostInstance, OK, allocations};
@@ -66,4 +68,76 @@ fn ftdsmc_set_get_step_do_not_allocate_after_the_first_step() {
 #[test]
 fn pd_set_get_step_do_not_allocate_after_the_first_step() {
     check_mode(MODE_PD);
+}
+
+/// The same through the FMI 3.0 ABI: the controller's vectors are array variables, one
+/// value reference each.
+mod fmi3 {
+    use super::{H, STEPS};
+    use fmi3_cs::fmu_core::VarType;
+    use fmi3_cs::host::{ERROR, HostInstance, OK, allocations, vrs_of_elements};
+    use fmi3_cs::vrs::fmi3_vr;
+    use uuv_controller::{MODE_FTDSMC, MODE_PD, UuvController, vr};
+
+    fn check_mode(mode: i32) {
+        let mut c = HostInstance::<UuvController>::instantiate("controller-no-alloc-fmi3", false)
+            .expect("instance");
+        assert_eq!(c.enter_initialization_mode(0.0, None), OK);
+        assert_eq!(
+            c.set_int32(&[fmi3_vr(VarType::Integer, vr::MODE)], &[mode]),
+            OK
+        );
+        assert_eq!(c.exit_initialization_mode(), OK);
+
+        // eta, eta_dot, eta_ddot in; tau, e, s, eta_d out: three and four arrays of five.
+        let in_vrs = vrs_of_elements::<UuvController>(VarType::Real, vr::ETA, 15);
+        let out_vrs = vrs_of_elements::<UuvController>(VarType::Real, vr::TAU, 20);
+        assert_eq!((in_vrs.len(), out_vrs.len()), (3, 4));
+        let mut inputs = [0.0; 15];
+        let mut out = [0.0; 20];
+        assert_eq!(c.set_float64(&in_vrs, &inputs), OK);
+        assert_eq!(c.get_float64(&out_vrs, &mut out), OK);
+        assert_eq!(c.do_step(0.0, H), OK);
+
+        let before = allocations();
+        for k in 1..STEPS {
+            let t = k as f64 * H;
+            for (i, x) in inputs.iter_mut().enumerate() {
+                *x = 0.1 * (t * (i + 1) as f64).sin();
+            }
+            assert_eq!(c.set_float64(&in_vrs, &inputs), OK, "set inputs at t = {t}");
+            assert_eq!(c.get_float64(&out_vrs, &mut out), OK, "outputs at t = {t}");
+            let (s, o) = c.do_step_out(t, H);
+            assert_eq!(s, OK, "step at t = {t}");
+            assert!(
+                !o.event_handling_needed && !o.terminate_simulation && !o.early_return,
+                "step out-arguments at t = {t}: {o:?}"
+            );
+            assert_eq!(o.last_successful_time, t + H);
+        }
+        let n = allocations() - before;
+        eprintln!(
+            "controller mode {mode} (FMI 3.0): {n} allocations in {} set/get/step cycles",
+            STEPS - 1
+        );
+        assert_eq!(n, 0, "mode {mode}: {n} allocations in {} cycles", STEPS - 1);
+        assert!(out.iter().all(|x| x.is_finite()));
+        assert!(out[..5].iter().any(|x| *x != 0.0), "tau stayed zero");
+        assert!(c.messages().is_empty(), "{:?}", c.messages());
+
+        let b = allocations();
+        assert_eq!(c.set_float64(&in_vrs[..1], &[f64::INFINITY; 5]), ERROR);
+        assert!(allocations() > b, "the counting allocator counts nothing");
+        assert_eq!(c.messages().len(), 1, "{:?}", c.messages());
+    }
+
+    #[test]
+    fn fmi3_ftdsmc_set_get_step_do_not_allocate_after_the_first_step() {
+        check_mode(MODE_FTDSMC);
+    }
+
+    #[test]
+    fn fmi3_pd_set_get_step_do_not_allocate_after_the_first_step() {
+        check_mode(MODE_PD);
+    }
 }
