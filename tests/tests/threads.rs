@@ -1,22 +1,27 @@
-//! Issue 5b: instances move between threads. 16 instances (8 closed loops: a plant and a
-//! controller each, with different parameters) are stepped on a pool of 8 threads, each loop
-//! handed to a different thread at every communication step, and the results are compared
-//! bit for bit with the same 8 runs done one after another on one thread.
+//! Issues 5b and 13: instances move between threads. 16 instances (8 closed loops: a plant
+//! and a controller each, with different parameters) are stepped on a pool of 8 threads,
+//! each loop handed to a different thread at every communication step, and the results are
+//! compared bit for bit with the same 8 runs done one after another on one thread: once
+//! through the FMI 2.0 ABI, once through the FMI 3.0 ABI (whose sequential runs must also
+//! equal the FMI 2.0 ones bit for bit: one model behind two front ends).
 //!
-//! Moving an instance is sound: `uuv_fmu_tests::Instance` is `Send` (not `Sync`) because the
-//! FMUs keep no thread affinity (no thread-locals, no thread-bound handles) and no global
-//! mutable state (everything lives in the `fmi2Component`'s heap block), and FMI 2.0 only
-//! forbids *concurrent* calls on one instance. Here an instance is owned by exactly one
-//! thread at a time (it travels by value through channels, which also give the
-//! happens-before edge between the last call on the old thread and the first on the new).
+//! Moving an instance is sound: `uuv_fmu_tests::Instance` and `fmi3::Instance3` are `Send`
+//! (not `Sync`) because the FMUs keep no thread affinity (no thread-locals, no thread-bound
+//! handles) and no global mutable state (everything lives in the `fmi2Component` /
+//! `fmi3Instance` heap block), and FMI 2.0 and FMI 3.0 (section 2.2.1) only forbid
+//! *concurrent* calls on one instance. Here an instance is owned by exactly one thread at a
+//! time (it travels by value through channels, which also give the happens-before edge
+//! between the last call on the old thread and the first on the new).
 
 use std::collections::HashSet;
 use std::sync::mpsc;
 use std::thread::{self, ThreadId};
 use std::time::{Duration, Instant};
 
+use fmi3_cs::vrs::fmi3_vr;
 use uuv::sim::Sample;
-use uuv_fmu_tests::{ClosedLoop, Fmu, Instance, OK, controller, diff_runs, plant};
+use uuv_fmu_tests::fmi3::{Fmu3, Instance3, VarType};
+use uuv_fmu_tests::{ClosedLoop, CsSlave, Fmu, Instance, Log, OK, controller, diff_runs, plant};
 
 const LOOPS: usize = 8;
 const THREADS: usize = 8;
@@ -24,34 +29,76 @@ const H: f64 = 1e-3;
 /// 2 simulated seconds per loop.
 const STEPS: usize = 2000;
 
-type Loop = ClosedLoop<Instance, Instance>;
+/// An instance of either FMI version, as this test needs it.
+trait Slave: CsSlave + Send + 'static {
+    fn log(&self) -> &Log;
+}
+impl Slave for Instance {
+    fn log(&self) -> &Log {
+        Instance::log(self)
+    }
+}
+impl Slave for Instance3 {
+    fn log(&self) -> &Log {
+        Instance3::log(self)
+    }
+}
 
-/// Loop `i`: its own initial pose, disturbance scale, reference frequency and control law.
-fn make_loop(p: &Fmu, c: &Fmu, i: usize, tag: &str) -> Loop {
+type Loop<S> = ClosedLoop<S, S>;
+
+/// Loop `i`'s parameters: its own initial pose, disturbance scale, reference frequency and
+/// control law.
+fn params(i: usize) -> ([f64; 5], f64, i32, f64) {
     let x = i as f64;
-    let pi = p.instantiate(&format!("plant-{tag}-{i}"));
-    assert_eq!(pi.enter_init(0.0, None), OK);
     let eta_0 = [0.1 * x, -0.05 * x, 0.02 * x, 0.01 * (x - 4.0), -0.03 * x];
-    assert_eq!(pi.set_reals(plant::vr::ETA_0, &eta_0), OK);
-    assert_eq!(
-        pi.set_real(&[plant::vr::DISTURBANCE_SCALE], &[0.2 + 0.1 * x]),
-        OK
-    );
-    assert_eq!(pi.exit_init(), OK);
-    let ci = c.instantiate(&format!("controller-{tag}-{i}"));
-    assert_eq!(ci.enter_init(0.0, None), OK);
     let mode = if i.is_multiple_of(2) {
         controller::MODE_FTDSMC
     } else {
         controller::MODE_PD
     };
+    (eta_0, 0.2 + 0.1 * x, mode, 0.2 + 0.05 * x)
+}
+
+/// Loop `i` through the FMI 2.0 ABI.
+fn make_loop(p: &Fmu, c: &Fmu, i: usize, tag: &str) -> Loop<Instance> {
+    let (eta_0, scale, mode, w) = params(i);
+    let pi = p.instantiate(&format!("plant-{tag}-{i}"));
+    assert_eq!(pi.enter_init(0.0, None), OK);
+    assert_eq!(pi.set_reals(plant::vr::ETA_0, &eta_0), OK);
+    assert_eq!(pi.set_real(&[plant::vr::DISTURBANCE_SCALE], &[scale]), OK);
+    assert_eq!(pi.exit_init(), OK);
+    let ci = c.instantiate(&format!("controller-{tag}-{i}"));
+    assert_eq!(ci.enter_init(0.0, None), OK);
     assert_eq!(ci.set_integer(&[controller::vr::MODE], &[mode]), OK);
-    assert_eq!(ci.set_real(&[controller::vr::W], &[0.2 + 0.05 * x]), OK);
+    assert_eq!(ci.set_real(&[controller::vr::W], &[w]), OK);
     assert_eq!(ci.exit_init(), OK);
     ClosedLoop::new(pi, ci, H)
 }
 
-fn fail(lp: &Loop, what: &str) -> ! {
+/// Loop `i` through the FMI 3.0 ABI (`eta_0` is one array variable).
+fn make_loop3(p: &Fmu3, c: &Fmu3, i: usize, tag: &str) -> Loop<Instance3> {
+    let (eta_0, scale, mode, w) = params(i);
+    let real = |vr| fmi3_vr(VarType::Real, vr);
+    let pi = p.instantiate(&format!("plant-{tag}-{i}"));
+    assert_eq!(pi.enter_init(0.0, None), OK);
+    assert_eq!(pi.set_float64(&[real(plant::vr::ETA_0)], &eta_0), OK);
+    assert_eq!(
+        pi.set_float64(&[real(plant::vr::DISTURBANCE_SCALE)], &[scale]),
+        OK
+    );
+    assert_eq!(pi.exit_init(), OK);
+    let ci = c.instantiate(&format!("controller-{tag}-{i}"));
+    assert_eq!(ci.enter_init(0.0, None), OK);
+    assert_eq!(
+        ci.set_int32(&[fmi3_vr(VarType::Integer, controller::vr::MODE)], &[mode]),
+        OK
+    );
+    assert_eq!(ci.set_float64(&[real(controller::vr::W)], &[w]), OK);
+    assert_eq!(ci.exit_init(), OK);
+    ClosedLoop::new(pi, ci, H)
+}
+
+fn fail<S: Slave>(lp: &Loop<S>, what: &str) -> ! {
     panic!(
         "{what}\nplant log:\n{}\ncontroller log:\n{}",
         lp.plant.log().dump(),
@@ -60,9 +107,9 @@ fn fail(lp: &Loop, what: &str) -> ! {
 }
 
 /// A loop travelling between threads with what it recorded so far.
-struct Job {
+struct Job<S> {
     index: usize,
-    lp: Loop,
+    lp: Loop<S>,
     samples: Vec<Sample>,
     /// The thread of every step (the plant and the controller of a loop travel together).
     threads: Vec<ThreadId>,
@@ -81,25 +128,32 @@ fn worker_of(step: usize, index: usize, rng: &mut u64) -> usize {
     (index + step + (*rng % THREADS as u64) as usize) % THREADS
 }
 
-#[test]
-fn sixteen_instances_moving_between_eight_threads_equal_the_sequential_runs() {
-    let (p, c) = (Fmu::load(plant::ID), Fmu::load(controller::ID));
-
-    let start = Instant::now();
-    let sequential: Vec<Vec<Sample>> = (0..LOOPS)
+/// The 8 loops one after another on this thread.
+fn sequential_runs<S: Slave>(make: &impl Fn(usize, &str) -> Loop<S>) -> Vec<Vec<Sample>> {
+    (0..LOOPS)
         .map(|i| {
-            let mut lp = make_loop(&p, &c, i, "seq");
+            let mut lp = make(i, "seq");
             lp.run(STEPS).unwrap_or_else(|(what, _)| fail(&lp, &what))
         })
-        .collect();
+        .collect()
+}
+
+/// Runs the 8 loops of `make` sequentially, then moving between 8 threads, and checks that
+/// both give the same bits; returns the sequential runs. `api` names the ABI in messages.
+fn check_moving_between_threads<S: Slave>(
+    api: &str,
+    make: impl Fn(usize, &str) -> Loop<S>,
+) -> Vec<Vec<Sample>> {
+    let start = Instant::now();
+    let sequential = sequential_runs(&make);
     let t_seq = start.elapsed();
 
     let start = Instant::now();
-    let (done_tx, done_rx) = mpsc::channel::<Job>();
+    let (done_tx, done_rx) = mpsc::channel::<Job<S>>();
     let mut to_worker = Vec::new();
     let mut workers = Vec::new();
     for _ in 0..THREADS {
-        let (tx, rx) = mpsc::channel::<Job>();
+        let (tx, rx) = mpsc::channel::<Job<S>>();
         let done = done_tx.clone();
         to_worker.push(tx);
         workers.push(thread::spawn(move || {
@@ -117,11 +171,11 @@ fn sixteen_instances_moving_between_eight_threads_equal_the_sequential_runs() {
     }
     drop(done_tx);
 
-    let mut jobs: Vec<Option<Job>> = (0..LOOPS)
+    let mut jobs: Vec<Option<Job<S>>> = (0..LOOPS)
         .map(|i| {
             Some(Job {
                 index: i,
-                lp: make_loop(&p, &c, i, "par"),
+                lp: make(i, "par"),
                 samples: Vec::with_capacity(STEPS + 1),
                 threads: Vec::with_capacity(STEPS),
             })
@@ -170,18 +224,18 @@ fn sixteen_instances_moving_between_eight_threads_equal_the_sequential_runs() {
         let moves = threads.windows(2).filter(|w| w[0] != w[1]).count();
         assert!(
             distinct.len() >= 2 && !distinct.contains(&main_thread),
-            "loop {i} was stepped by {} thread(s) only",
+            "{api} loop {i} was stepped by {} thread(s) only",
             distinct.len()
         );
         eprintln!(
-            "loop {i}: stepped by {} threads, moved {moves} times in {STEPS} steps",
+            "{api} loop {i}: stepped by {} threads, moved {moves} times in {STEPS} steps",
             distinct.len()
         );
         let d = diff_runs(&samples, seq);
         assert_eq!(
             d.unequal(),
             0,
-            "loop {i}: the threaded run differs from the sequential one: {:?}",
+            "{api} loop {i}: the threaded run differs from the sequential one: {:?}",
             d.fields
         );
         assert!(lp.plant.log().is_empty(), "{}", lp.plant.log().dump());
@@ -195,12 +249,37 @@ fn sixteen_instances_moving_between_eight_threads_equal_the_sequential_runs() {
     for i in 1..LOOPS {
         assert!(
             diff_runs(&sequential[i], &sequential[0]).max_abs() > 1e-3,
-            "loop {i} equals loop 0: the parameters did not take"
+            "{api} loop {i} equals loop 0: the parameters did not take"
         );
     }
     eprintln!(
-        "{LOOPS} loops x {STEPS} steps: sequential {:.2} s, on {THREADS} threads {:.2} s",
+        "{api}: {LOOPS} loops x {STEPS} steps: sequential {:.2} s, on {THREADS} threads {:.2} s",
         t_seq.as_secs_f64(),
         t_par.as_secs_f64()
     );
+    sequential
+}
+
+#[test]
+fn sixteen_instances_moving_between_eight_threads_equal_the_sequential_runs() {
+    let (p, c) = (Fmu::load(plant::ID), Fmu::load(controller::ID));
+    check_moving_between_threads("FMI 2.0", |i, tag| make_loop(&p, &c, i, tag));
+}
+
+#[test]
+fn fmi3_sixteen_instances_moving_between_eight_threads_equal_the_sequential_runs() {
+    let (p, c) = (Fmu3::load(plant::ID), Fmu3::load(controller::ID));
+    let runs3 = check_moving_between_threads("FMI 3.0", |i, tag| make_loop3(&p, &c, i, tag));
+    // ... and the FMI 2.0 ABI of the same binaries gives the same bits.
+    let (p2, c2) = (Fmu::load(plant::ID), Fmu::load(controller::ID));
+    let runs2 = sequential_runs(&|i, tag: &str| make_loop(&p2, &c2, i, tag));
+    for (i, (a, b)) in runs3.iter().zip(&runs2).enumerate() {
+        let d = diff_runs(a, b);
+        assert_eq!(
+            d.unequal(),
+            0,
+            "loop {i}: FMI 3.0 differs from FMI 2.0: {:?}",
+            d.fields
+        );
+    }
 }
