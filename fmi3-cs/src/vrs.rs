@@ -8,6 +8,7 @@
 //!   String from 4000. An array has the vr of its first element.
 
 use fmu_core::{ModelDescription, VarType};
+use std::ops::Range;
 
 /// The value reference of the independent variable `time`.
 pub const TIME_VR: u32 = 0;
@@ -69,6 +70,27 @@ impl VrMap {
         VrMap { len_at }
     }
 
+    /// The core elements of `vrs` as one range, when every vr is a variable of type `t` and
+    /// each one's elements follow the previous one's (as when a host passes arrays, or
+    /// scalars, in value-reference order); `None` otherwise, including for an empty list and
+    /// for `time`. The per-vr work is a subtraction and a table lookup.
+    #[inline]
+    pub fn run_of(&self, t: VarType, vrs: &[u32]) -> Option<Range<u32>> {
+        let lens = &self.len_at[t.index()];
+        let base = fmi3_vr(t, 0);
+        let start = vrs.first()?.wrapping_sub(base);
+        let mut end = start;
+        for &vr in vrs {
+            let first = vr.wrapping_sub(base);
+            match lens.get(first as usize) {
+                // end <= lens.len() < BLOCK: no overflow
+                Some(&len) if len > 0 && first == end => end += len,
+                _ => return None,
+            }
+        }
+        Some(start..end)
+    }
+
     /// What `vr` names (`None` for an unknown vr, including one inside an array).
     #[inline]
     pub fn resolve(&self, vr: u32) -> Option<Target> {
@@ -104,5 +126,71 @@ pub fn label(md: &ModelDescription, t: VarType, vr: u32) -> String {
             vr - a.first_vr + 1
         ),
         None => format!("vr {}", fmi3_vr(t, vr)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fmu_core::{IntegerVar, RealVar};
+
+    /// Reals: a 3-vector at 0, a scalar at 3, a 2-vector at 4; one Integer.
+    fn map() -> VrMap {
+        let md = ModelDescription::builder("m", "run_of test")
+            .real_vector::<3>("a", 0, |_, n, vr| RealVar::input(n, vr, "a").start(0.0))
+            .real(RealVar::output("s", 3, "s"))
+            .real_vector::<2>("b", 4, |_, n, vr| RealVar::output(n, vr, "b"))
+            .integer(IntegerVar::parameter("k", 0, "k").start(1))
+            .build();
+        VrMap::new(&md)
+    }
+
+    /// The core elements the list names, by `resolve`, if they are one run of `t` elements.
+    fn expected(m: &VrMap, t: VarType, vrs: &[u32]) -> Option<Range<u32>> {
+        let mut elements = Vec::new();
+        for &vr in vrs {
+            match m.resolve(vr)? {
+                Target::Var { t: vt, first, len } if vt == t => elements.extend(first..first + len),
+                _ => return None,
+            }
+        }
+        let (&start, n) = (elements.first()?, elements.len() as u32);
+        (elements.iter().zip(start..).all(|(&e, i)| e == i)).then_some(start..start + n)
+    }
+
+    #[test]
+    fn run_of_is_exactly_the_runs_of_whole_variables() {
+        let m = map();
+        let r = |vr| fmi3_vr(VarType::Real, vr);
+        assert_eq!(m.run_of(VarType::Real, &[r(0), r(3), r(4)]), Some(0..6));
+        assert_eq!(m.run_of(VarType::Real, &[r(3), r(4)]), Some(3..6));
+        assert_eq!(m.run_of(VarType::Real, &[r(4), r(0)]), None);
+        assert_eq!(m.run_of(VarType::Real, &[r(1)]), None); // inside `a`
+        assert_eq!(m.run_of(VarType::Real, &[]), None);
+        assert_eq!(m.run_of(VarType::Real, &[TIME_VR]), None);
+        assert_eq!(
+            m.run_of(VarType::Integer, &[fmi3_vr(VarType::Integer, 0)]),
+            Some(0..1)
+        );
+        // every list of up to 3 references from a set with all the edge cases
+        let pool: Vec<u32> = [0, 1, 2, 3, 4, 5, 6, 999]
+            .map(r)
+            .into_iter()
+            .chain([TIME_VR, fmi3_vr(VarType::Integer, 0), 1, u32::MAX])
+            .collect();
+        let mut lists: Vec<Vec<u32>> = vec![vec![]];
+        let mut last: Vec<Vec<u32>> = vec![vec![]];
+        for _ in 0..3 {
+            last = last
+                .iter()
+                .flat_map(|l| pool.iter().map(move |&vr| [l.as_slice(), &[vr]].concat()))
+                .collect();
+            lists.extend(last.iter().cloned());
+        }
+        for l in &lists {
+            for t in [VarType::Real, VarType::Integer] {
+                assert_eq!(m.run_of(t, l), expected(&m, t, l), "{t:?} {l:?}");
+            }
+        }
     }
 }

@@ -144,6 +144,33 @@ pub(crate) fn copy_run_finite(dst: &mut [f64], src: &[f64], vrs: &[u32]) -> bool
     )
 }
 
+/// [`copy_run_finite`] for a `vrs` the caller already knows to be the run (FMI 3.0 arrays):
+/// copies `src` into `dst` (same length) while checking that every value is finite; `false`
+/// as soon as a block holds a non-finite value, with `dst` then partly written.
+#[inline(always)]
+pub(crate) fn copy_finite(dst: &mut [f64], src: &[f64]) -> bool {
+    let n = dst.len();
+    let src = &src[..n];
+    if n < B {
+        let mut ok = true;
+        for i in 0..n {
+            dst[i] = src[i];
+            ok &= src[i].abs() <= f64::MAX;
+        }
+        return ok;
+    }
+    all_blocks(
+        n,
+        #[inline(always)]
+        |at: usize| {
+            let s: [f64; B] = *at_block(src, at);
+            let t: &mut [f64; B] = (&mut dst[at..at + B]).try_into().expect("a block of B");
+            *t = s;
+            block_is_finite(&s)
+        },
+    )
+}
+
 /// Whether `lo[i] <= x[i] <= hi[i]` for every `i` (false for NaN); the three slices have
 /// the same length.
 #[inline(always)]
@@ -289,6 +316,26 @@ mod tests {
         assert_eq!(span(&[4, 0, 0], 7), Some(4..7));
         assert_eq!(span(&[4, 0, 0], 6), None);
         assert_eq!(span(&[u32::MAX, 0], usize::MAX), None);
+    }
+
+    #[test]
+    fn copy_finite_copies_and_rejects_non_finite_values() {
+        for n in 0..=25usize {
+            let src: Vec<f64> = (0..n).map(|i| i as f64 - 7.25).collect();
+            let mut dst = vec![-1.0; n];
+            assert!(copy_finite(&mut dst, &src));
+            assert_eq!(dst, src);
+            for i in 0..n {
+                for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -f64::NAN] {
+                    let mut s = src.clone();
+                    s[i] = bad;
+                    assert!(
+                        !copy_finite(&mut vec![0.0; n], &s),
+                        "n = {n}, i = {i}, {bad}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

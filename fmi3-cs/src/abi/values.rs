@@ -3,17 +3,47 @@
 //! call is checked completely (every vr known and of the function's type, `nValues` equal to
 //! the number of values they hold) and then handed to the core as one list of core element
 //! vrs, so the core's checks, fast paths and error messages apply unchanged.
+//!
+//! Fast path: when the references are variables of the function's type whose elements follow
+//! each other (a host passing arrays in order, e.g. the plant's eta, eta_dot, eta_ddot, nu)
+//! and `nValues` matches, that list is a slice of [`ELEMENTS`], found in one pass with a
+//! subtraction and a table lookup per reference ([`VrMap::run_of`](crate::vrs::VrMap::run_of)),
+//! and nothing is written out; for Float64 the core then skips its own run check
+//! (`get_real_run` / `set_real_run`). Every other call takes the general path, which decides
+//! and reports exactly as if there were no fast path (the fast path only ever takes calls that
+//! the general path would hand to the core with the same element list).
 
 use super::{slice, slice_mut, with_instance};
 use crate::Fmi3Export;
 use crate::machine::allowed;
 use crate::sys::{fmi3Boolean, fmi3Float64, fmi3Instance, fmi3Int32, fmi3Status, fmi3String};
-use crate::vrs::{TIME_VR, Target, type_name};
+use crate::vrs::{BLOCK, TIME_VR, Target, type_name};
 use fmu_core::{Failure, FmiBool, Instance, Status, VarType, err};
 use std::ffi::CStr;
 
 /// Calls up to this many core elements go through a buffer on the stack (no allocation).
 const STACK_ELEMENTS: usize = 256;
+
+/// The core element vrs `0, 1, 2, ...` (each type has fewer than [`BLOCK`] elements,
+/// `VrMap::new`): the elements `first..first + n` of the fast path are a slice of it.
+static ELEMENTS: [u32; BLOCK as usize] = {
+    let mut e = [0u32; BLOCK as usize];
+    let mut i = 0;
+    while i < e.len() {
+        e[i] = i as u32;
+        i += 1;
+    }
+    e
+};
+
+/// The fast path: the core elements of `vrs` when they are `t` variables whose elements
+/// follow each other and hold `n_values` values; `None` sends the call down the general path.
+#[inline(always)]
+fn run_elements<M: Fmi3Export>(t: VarType, vrs: &[u32], n_values: usize) -> Option<&'static [u32]> {
+    let r = M::fmi3().vrs.run_of(t, vrs)?;
+    let e = ELEMENTS.get(r.start as usize..r.end as usize)?;
+    (e.len() == n_values).then_some(e)
+}
 
 fn null_array<T>() -> Result<T, Failure> {
     err("NULL valueReferences or values array with a non-zero count".into())
@@ -130,6 +160,9 @@ pub unsafe fn get_float64<M: Fmi3Export>(
                 let (Some(vrs), Some(out)) = (slice(vr, nvr), slice_mut(values, n_values)) else {
                     return null_array();
                 };
+                if let Some(e) = run_elements::<M>(VarType::Real, vrs, out.len()) {
+                    return i.get_real_run(e, out);
+                }
                 if vrs.contains(&TIME_VR) {
                     return get_float64_with_time(i, vrs, out);
                 }
@@ -193,6 +226,9 @@ pub unsafe fn set_float64<M: Fmi3Export>(
                 let (Some(vrs), Some(x)) = (slice(vr, nvr), slice(values, n_values)) else {
                     return null_array();
                 };
+                if let Some(e) = run_elements::<M>(VarType::Real, vrs, x.len()) {
+                    return i.set_real_run(e, x);
+                }
                 if vrs.contains(&TIME_VR) {
                     return err(format!(
                         "`time` (value reference {TIME_VR}) is the independent variable: it \
@@ -225,6 +261,9 @@ macro_rules! scalar_get_set {
                     else {
                         return null_array();
                     };
+                    if let Some(e) = run_elements::<M>($vt, vrs, out.len()) {
+                        return i.$core_get(e, out);
+                    }
                     with_elements::<M>($vt, vrs, out.len(), |e| i.$core_get(e, out))
                 })
             }
@@ -250,6 +289,9 @@ macro_rules! scalar_get_set {
                     else {
                         return null_array();
                     };
+                    if let Some(e) = run_elements::<M>($vt, vrs, x.len()) {
+                        return i.$core_set(e, x);
+                    }
                     with_elements::<M>($vt, vrs, x.len(), |e| i.$core_set(e, x))
                 })
             }

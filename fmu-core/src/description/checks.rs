@@ -59,8 +59,9 @@ impl RealChecks {
 
     /// Whether every `x[i]` may be set to Real vr `r.start + i` in machine state `state`.
     /// The caller guarantees that `r` (of length `x.len()`) holds known vrs. Settability is
-    /// one subtraction; a run without bounds needs only the finiteness check.
-    #[inline]
+    /// one subtraction; a run without bounds needs only the finiteness check. Always inlined:
+    /// `set_real` and `set_real_run` both build their fast paths around it.
+    #[inline(always)]
     pub fn accepts_run(&self, r: std::ops::Range<usize>, x: &[f64], state: MachineState) -> bool {
         let blocked = &self.blocked_below[state as usize];
         if blocked[r.end] != blocked[r.start] {

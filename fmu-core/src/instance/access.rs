@@ -4,7 +4,7 @@
 use super::{Failure, FmiBool, Instance, Res, err};
 use crate::description::{Causality, Kind, VarType};
 use crate::machine::MachineState;
-use crate::run::{as_run, copy_run_finite, span};
+use crate::run::{as_run, copy_finite, copy_run_finite, span};
 use crate::{Model, Num, Status};
 use std::ffi::{CStr, CString};
 
@@ -54,6 +54,24 @@ impl<M: Model> Instance<M> {
             return self.non_finite_output(vrs);
         }
         Ok(Status::Ok)
+    }
+
+    /// [`get_real`](Self::get_real) for a `vrs` the caller knows to be one run of
+    /// consecutive value references `vrs[0], vrs[0] + 1, ...` (the elements of FMI 3.0
+    /// arrays passed in order, as `fmi3-cs` finds them): the same fast path without checking
+    /// the run again. Anything unusual goes through `get_real`, so the results and the
+    /// reports are exactly `get_real`'s.
+    #[inline]
+    pub fn get_real_run(&mut self, vrs: &[u32], out: &mut [f64]) -> Res {
+        debug_assert!(as_run(vrs, usize::MAX).is_some(), "not a run: {vrs:?}");
+        if let Some(r) = span(vrs, self.d.values.reals.len()) {
+            let below = &M::description().checks().outputs_below[VarType::Real as usize];
+            let fresh = below[r.end] == below[r.start] || self.refresh_outputs().is_ok();
+            if fresh && copy_finite(out, &self.d.values.reals[r]) {
+                return Ok(Status::Ok);
+            }
+        }
+        self.get_real(vrs, out)
     }
 
     /// The error of a get whose values include a non-finite output (the first in `vrs`).
@@ -183,6 +201,23 @@ impl<M: Model> Instance<M> {
         }
         self.mark_set();
         Ok(Status::Ok)
+    }
+
+    /// [`set_real`](Self::set_real) for a `vrs` the caller knows to be one run of
+    /// consecutive value references (see [`get_real_run`](Self::get_real_run)): the same
+    /// fast path without checking the run again; anything else goes through `set_real`.
+    #[inline]
+    pub fn set_real_run(&mut self, vrs: &[u32], x: &[f64]) -> Res {
+        debug_assert!(as_run(vrs, usize::MAX).is_some(), "not a run: {vrs:?}");
+        let checks = &M::description().checks().real;
+        match span(vrs, checks.settable.len()) {
+            Some(r) if checks.accepts_run(r.clone(), x, self.d.machine) => {
+                crate::run::copy(&mut self.d.values.reals[r], x);
+                self.mark_set();
+                Ok(Status::Ok)
+            }
+            _ => self.set_real(vrs, x),
+        }
     }
 
     /// The descriptive checks of a Real set (they name the variable and the problem).
