@@ -3,6 +3,9 @@
 //! the horizon (10, 100, 1000 s) and with the number of closed loops stepped in parallel
 //! threads (the machine has 2 cores).
 //!
+//! The 100 s group also runs the loop through the FMI 3.0 C ABI of the same `.so` files
+//! (`fmu3_c_abi`), next to the FMI 2.0 one (`fmu_c_abi`).
+//!
 //! Each iteration is a whole run: instantiate, initialize, N steps, the sample at t_N, free.
 //! Real-time factor = simulated seconds / wall seconds.
 
@@ -13,7 +16,7 @@ use std::hint::black_box;
 use criterion::{
     BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group, criterion_main,
 };
-use uuv_bench::{FmuClosedLoop, Fmus, H, Mode, direct_closed_loop};
+use uuv_bench::{FmuClosedLoop, FmuClosedLoop3, Fmus, Fmus3, H, Mode, direct_closed_loop};
 
 fn fmus() -> Fmus {
     Fmus::load().unwrap_or_else(|e| panic!("{e}"))
@@ -27,6 +30,7 @@ fn run_fmu(fmus: &Fmus, mode: Mode, t_end: f64) -> [f64; 5] {
 
 fn closed_loop_100s(c: &mut Criterion) {
     let fmus = fmus();
+    let fmus3 = Fmus3::load().unwrap_or_else(|e| panic!("{e}"));
     let mut g = c.benchmark_group("closed_loop_100s");
     g.sampling_mode(SamplingMode::Flat).sample_size(10);
     // elements = simulated milliseconds: criterion's "Kelem/s" / 1000 is the real-time factor.
@@ -34,6 +38,12 @@ fn closed_loop_100s(c: &mut Criterion) {
     for mode in [Mode::Ftdsmc, Mode::Pd] {
         g.bench_function(BenchmarkId::new("fmu_c_abi", mode.name()), |b| {
             b.iter(|| black_box(run_fmu(&fmus, mode, 100.0)))
+        });
+        g.bench_function(BenchmarkId::new("fmu3_c_abi", mode.name()), |b| {
+            b.iter(|| {
+                let mut lp = FmuClosedLoop3::new(&fmus3, mode, 100.0).unwrap();
+                black_box(lp.run(100_000).unwrap())
+            })
         });
         g.bench_function(BenchmarkId::new("direct", mode.name()), |b| {
             b.iter(|| black_box(direct_closed_loop(mode, 100_000)))

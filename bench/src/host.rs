@@ -1,7 +1,7 @@
 //! A minimal FMI 2.0 Co-Simulation host over the C ABI of the built `.so` files (dlopen via
-//! `libloading`, function-pointer types from `fmi-sys`). This is the only module of the
-//! benchmark crate with `unsafe`: everything outside it uses the safe [`Fmu`] / [`Instance`]
-//! API.
+//! `libloading`, function-pointer types from `fmi-sys`). With its FMI 3.0 twin
+//! [`crate::host3`] the only module of the benchmark crate with `unsafe`: everything outside
+//! them uses the safe [`Fmu`] / [`Instance`] (and `Fmu3` / `Instance3`) API.
 //!
 //! The host does what any C host does per call and nothing more: one indirect call through a
 //! function pointer resolved once at load time, with the caller's arrays passed as pointers.

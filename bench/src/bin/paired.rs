@@ -11,14 +11,18 @@
 //! Prints a markdown table: per 1 ms step (blocks of 5,000 steps replaying the paper's loop)
 //! and per 100 s closed-loop run, the median time of each variant, and the median and the
 //! 10th-90th percentile range of the per-pair ratio.
+//!
+//! `paired fmi3 [PAIRS]` pairs the FMI 2.0 and the FMI 3.0 C ABI of the same `.so` files
+//! instead (the same work, the same values): ratio FMI 3.0 / FMI 2.0. It first checks that
+//! the two closed loops give the same bits.
 
 use std::hint::black_box;
 use std::time::Instant;
 
 use uuv::plant::PlantConfig;
 use uuv_bench::{
-    DirectController, DirectPlant, FmuClosedLoop, FmuController, FmuPlant, Fmus, H, Mode, Recorded,
-    direct_closed_loop,
+    DirectController, DirectPlant, FmuClosedLoop, FmuClosedLoop3, FmuController, FmuController3,
+    FmuPlant, FmuPlant3, Fmus, Fmus3, H, Mode, Recorded, direct_closed_loop, fmi3_loop_equals_fmi2,
 };
 
 const BLOCK: usize = 5_000;
@@ -107,11 +111,17 @@ fn row(what: &str, unit: &str, scale: f64, (a, b, r, lo, hi): (f64, f64, f64, f6
 }
 
 fn main() {
-    let pairs: usize = std::env::args()
-        .nth(1)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(200);
+    let mut args: Vec<String> = std::env::args().skip(1).collect();
+    let versions = args.first().is_some_and(|a| a == "fmi3");
+    if versions {
+        args.remove(0);
+    }
+    let pairs: usize = args.first().and_then(|s| s.parse().ok()).unwrap_or(200);
     let fmus = Fmus::load().unwrap_or_else(|e| panic!("{e}"));
+    if versions {
+        fmi2_vs_fmi3(&fmus, pairs);
+        return;
+    }
     println!(
         "| work | direct (library) | C ABI (.so) | C ABI / direct, per pair: median [p10, p90] |"
     );
@@ -173,6 +183,87 @@ fn main() {
             },
             |_| {
                 let mut lp = FmuClosedLoop::new(&fmus, mode, 100.0).unwrap();
+                black_box(lp.run(100_000).unwrap());
+            },
+        );
+        row(
+            &format!("closed loop 100 s, {}", mode.name()),
+            "ms",
+            1e3,
+            res,
+        );
+        println!(
+            "|   real-time factor, {} | {:.0}x | {:.0}x | |",
+            mode.name(),
+            100.0 / res.0,
+            100.0 / res.1
+        );
+    }
+}
+
+/// The FMI 2.0 and the FMI 3.0 C ABI of the same `.so` files, paired: plant and controller
+/// steps replaying the recorded inputs, and whole 100 s closed loops.
+fn fmi2_vs_fmi3(fmus: &Fmus, pairs: usize) {
+    let fmus3 = Fmus3::load().unwrap_or_else(|e| panic!("{e}"));
+    for mode in [Mode::Ftdsmc, Mode::Pd] {
+        fmi3_loop_equals_fmi2(fmus, &fmus3, mode, 100_000).unwrap_or_else(|e| panic!("{e}"));
+    }
+    println!("| work | FMI 2.0 | FMI 3.0 | FMI 3.0 / FMI 2.0, per pair: median [p10, p90] |");
+    println!("|---|---|---|---|");
+    let per_step = 1e9 / BLOCK as f64;
+
+    let rec = Recorded::paper(Mode::Ftdsmc, REPLAY);
+    let res = paired_steps(
+        pairs,
+        (
+            || FmuPlant::new(&fmus.plant, H, None).unwrap(),
+            |f: &mut FmuPlant, k| {
+                black_box(f.step(&rec.tau[k])[0]);
+            },
+        ),
+        (
+            || FmuPlant3::new(&fmus3.plant, H, None).unwrap(),
+            |f: &mut FmuPlant3, k| {
+                black_box(f.step(&rec.tau[k])[0]);
+            },
+        ),
+    );
+    row("plant step (1 ms, 1 RK4 sub-step)", "ns", per_step, res);
+
+    for mode in [Mode::Ftdsmc, Mode::Pd] {
+        let rec = Recorded::paper(mode, REPLAY);
+        let res = paired_steps(
+            pairs,
+            (
+                || FmuController::new(&fmus.controller, mode, H).unwrap(),
+                |f: &mut FmuController, k| {
+                    black_box(f.step(&rec.inputs[k])[0]);
+                },
+            ),
+            (
+                || FmuController3::new(&fmus3.controller, mode, H).unwrap(),
+                |f: &mut FmuController3, k| {
+                    black_box(f.step(&rec.inputs[k])[0]);
+                },
+            ),
+        );
+        row(
+            &format!("controller step, {}", mode.name()),
+            "ns",
+            per_step,
+            res,
+        );
+    }
+
+    for mode in [Mode::Ftdsmc, Mode::Pd] {
+        let res = paired(
+            (pairs / 20).max(5),
+            |_| {
+                let mut lp = FmuClosedLoop::new(fmus, mode, 100.0).unwrap();
+                black_box(lp.run(100_000).unwrap());
+            },
+            |_| {
+                let mut lp = FmuClosedLoop3::new(&fmus3, mode, 100.0).unwrap();
                 black_box(lp.run(100_000).unwrap());
             },
         );

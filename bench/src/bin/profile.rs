@@ -9,14 +9,28 @@
 //! `profile plant-fmu 2000 8`: 8 RK4 sub-steps per step. Variants: plant-direct, plant-fmu, ftdsmc-direct, ftdsmc-fmu, pd-direct, pd-fmu,
 //! loop-direct, loop-fmu (the FTDSMC closed loop), and the floors of `uuv_bench::floor`:
 //! floor-plant, floor-controller, checked-plant, checked-controller.
+//!
+//! FMI 3.0 (the same `.so` files through their fmi3* functions): plant-fmu3, ftdsmc-fmu3,
+//! pd-fmu3, loop-fmu3, pd-loop-fmu, pd-loop-fmu3, and both closed loops in one run,
+//! `loops-fmi2-fmi3` (FTDSMC) and `pd-loops-fmi2-fmi3`: FMI 2.0 inside `measured_fmi2`, then
+//! FMI 3.0 inside `measured_fmi3`, whose inclusive counts are read with
+//!
+//! ```text
+//! valgrind --tool=callgrind --toggle-collect='*measured*' --callgrind-out-file=cg.out \
+//!     target/release/profile loops-fmi2-fmi3 100000
+//! callgrind_annotate --inclusive=yes cg.out | grep measured_fmi
+//! ```
+//!
+//! Every FMI 3.0 variant first checks that the FMI 3.0 closed loop gives the same bits as the
+//! FMI 2.0 one (1,000 steps, outside the measured part).
 
 use std::hint::black_box;
 
 use uuv::plant::PlantConfig;
 use uuv_bench::floor::{Checked, CheckedCalls, FMI_OK, Floor, FloorCalls};
 use uuv_bench::{
-    DirectController, DirectPlant, FmuClosedLoop, FmuController, FmuPlant, Fmus, H, Mode, Recorded,
-    direct_closed_loop,
+    DirectController, DirectPlant, FmuClosedLoop, FmuClosedLoop3, FmuController, FmuController3,
+    FmuPlant, FmuPlant3, Fmus, Fmus3, H, Mode, Recorded, direct_closed_loop, fmi3_loop_equals_fmi2,
 };
 
 /// The measured part: `valgrind --tool=callgrind --toggle-collect='*measured*'` counts only
@@ -28,11 +42,24 @@ fn measured(n: usize, mut f: impl FnMut(usize)) {
     }
 }
 
+/// The FMI 2.0 closed loop of `loops-fmi2-fmi3` (counted on its own by callgrind_annotate).
+#[inline(never)]
+fn measured_fmi2(lp: &mut FmuClosedLoop, n: u64) -> [f64; 5] {
+    lp.run(n).unwrap()
+}
+
+/// The FMI 3.0 closed loop of `loops-fmi2-fmi3`.
+#[inline(never)]
+fn measured_fmi3(lp: &mut FmuClosedLoop3, n: u64) -> [f64; 5] {
+    lp.run(n).unwrap()
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let usage = "usage: profile VARIANT STEPS [SUBSTEPS] (VARIANT: plant-direct plant-fmu ftdsmc-direct \
                  ftdsmc-fmu pd-direct pd-fmu loop-direct loop-fmu floor-plant floor-controller \
-                 checked-plant checked-controller)";
+                 checked-plant checked-controller plant-fmu3 ftdsmc-fmu3 pd-fmu3 loop-fmu3 \
+                 pd-loop-fmu pd-loop-fmu3 loops-fmi2-fmi3 pd-loops-fmi2-fmi3)";
     let (Some(variant), Some(n)) = (
         args.get(1),
         args.get(2).and_then(|s| s.parse::<usize>().ok()),
@@ -48,6 +75,10 @@ fn main() {
     } else {
         Mode::Ftdsmc
     };
+    let fmus3 = Fmus3::load().unwrap_or_else(|e| panic!("{e}"));
+    if variant.contains("fmu3") || variant.contains("fmi3") {
+        fmi3_loop_equals_fmi2(&fmus, &fmus3, mode, 1000).unwrap_or_else(|e| panic!("{e}"));
+    }
     let rec = Recorded::paper(mode, n.clamp(1, 100_000));
     let m = rec.tau.len();
     match variant.as_str() {
@@ -84,10 +115,36 @@ fn main() {
                 black_box(direct_closed_loop(Mode::Ftdsmc, n as u64));
             });
         }
-        "loop-fmu" => {
-            let mut lp = FmuClosedLoop::new(&fmus, Mode::Ftdsmc, n as f64 * H).unwrap();
+        "loop-fmu" | "pd-loop-fmu" => {
+            let mut lp = FmuClosedLoop::new(&fmus, mode, n as f64 * H).unwrap();
             measured(1, |_| {
                 black_box(lp.run(n as u64).unwrap());
+            });
+        }
+        "loop-fmu3" | "pd-loop-fmu3" => {
+            let mut lp = FmuClosedLoop3::new(&fmus3, mode, n as f64 * H).unwrap();
+            measured(1, |_| {
+                black_box(lp.run(n as u64).unwrap());
+            });
+        }
+        "loops-fmi2-fmi3" | "pd-loops-fmi2-fmi3" => {
+            let mut a = FmuClosedLoop::new(&fmus, mode, n as f64 * H).unwrap();
+            let mut b = FmuClosedLoop3::new(&fmus3, mode, n as f64 * H).unwrap();
+            let ea = measured_fmi2(&mut a, n as u64);
+            let eb = measured_fmi3(&mut b, n as u64);
+            assert_eq!(ea.map(f64::to_bits), eb.map(f64::to_bits), "eta(t_N)");
+            black_box((ea, eb));
+        }
+        "plant-fmu3" => {
+            let mut p = FmuPlant3::new(&fmus3.plant, H, Some(H / substeps as f64)).unwrap();
+            measured(n, |k| {
+                black_box(p.step(&rec.tau[k % m]));
+            });
+        }
+        "ftdsmc-fmu3" | "pd-fmu3" => {
+            let mut c = FmuController3::new(&fmus3.controller, mode, H).unwrap();
+            measured(n, |k| {
+                black_box(c.step(&rec.inputs[k % m]));
             });
         }
         "floor-plant" | "floor-controller" => {
