@@ -24,9 +24,10 @@
 //!   Terminated (no event, configuration or intermediate-update mode).
 //!   `fmi3EnterInitializationMode` takes the experiment. A discarded step leaves the instance
 //!   in Step Mode at its last good state, with `terminateSimulation = true`.
-//! * **fmi3DoStep** writes all four out-arguments on every return: `eventHandlingNeeded` and
-//!   `earlyReturn` false, `terminateSimulation` true only after a discard or model error,
-//!   `lastSuccessfulTime` = `t + h` after a step.
+//! * **fmi3DoStep** writes all four out-arguments on every return, refused calls included:
+//!   `eventHandlingNeeded` and `earlyReturn` false, `terminateSimulation` true after a
+//!   discard, a model error or in a state that cannot step again, `lastSuccessfulTime` =
+//!   `t + h` after a step, else the instance time.
 //! * **Logging**: `logMessage(env, status, category, message)` with a finished string (`#`
 //!   doubled, as FMI 3.0 reads `#vr#` as a variable). With logging off only errors and
 //!   fatals are reported (FMI 3.0, section 2.3.1); FMI 2.0 reports warnings too.
