@@ -147,11 +147,12 @@ pub fn fmu_dir() -> PathBuf {
 }
 
 /// The source directories whose changes make a packaged FMU stale.
-pub const SOURCE_DIRS: [&str; 7] = [
+pub const SOURCE_DIRS: [&str; 8] = [
     "fmu-plant/src",
     "fmu-controller/src",
     "fmu-vr/src",
     "fmu-core/src",
+    "fmu-ffi/src",
     "fmi2-cs/src",
     "fmi3-cs/src",
     "uuv/src",

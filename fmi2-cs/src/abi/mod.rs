@@ -34,9 +34,6 @@ use std::ffi::{CStr, CString, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr;
 
-const ERROR: fmi2Status = Status::Error as fmi2Status;
-const FATAL: fmi2Status = Status::Fatal as fmi2Status;
-
 /// What the core says and does differently for FMI 2.0.
 static API: Api = Api {
     version: "FMI 2.0",
@@ -92,17 +89,7 @@ fn instance_is_send<M: Fmi2Model>() {
     is_send::<Instance<M>>();
 }
 
-fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
-    if let Some(s) = p.downcast_ref::<&str>() {
-        (*s).to_owned()
-    } else if let Some(s) = p.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "non-string panic payload".to_owned()
-    }
-}
-
-/// The common wrapper: NULL check, state check, catch_unwind, logging of failures.
+/// The core's guarded call (`fmu_ffi::with_instance`) with FMI 2.0's state names.
 ///
 /// # Safety
 /// `c` is NULL or a live component of model `M` (see the module docs).
@@ -112,97 +99,25 @@ unsafe fn with_instance<M: Fmi2Model>(
     allowed_states: u16,
     f: impl FnOnce(&mut Instance<M>) -> Res,
 ) -> fmi2Status {
-    if c.is_null() {
-        return ERROR;
-    }
-    let p = c.cast::<Instance<M>>();
-    let r = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: per this function's contract `p` points to a live Instance<M> that nobody
-        // else accesses during this call.
-        let inst = unsafe { &mut *p };
-        if !inst.state_allowed(allowed_states) {
-            return illegal_call_sequence(inst, func);
-        }
-        match f(inst) {
-            Ok(s) => s as fmi2Status,
-            Err(e) => report_failure(inst, func, e),
-        }
-    }));
-    match r {
-        Ok(s) => s,
-        Err(payload) => {
-            let msg = panic_message(&*payload);
-            let _ = catch_unwind(AssertUnwindSafe(|| {
-                // SAFETY: as above; the closure that panicked no longer borrows the instance.
-                let inst = unsafe { &mut *p };
-                inst.d.machine = MachineState::Fatal;
-                inst.log_status(
-                    Status::Fatal,
-                    &format!("{func}: internal error (panic): {msg}"),
-                );
-            }));
-            FATAL
-        }
+    // SAFETY: forwarded contract.
+    unsafe { fmu_ffi::with_instance(c, func, allowed_states, state_name, f) as fmi2Status }
+}
+
+/// FMI 2.0's name of a core state (section 4.2.4).
+fn state_name(s: MachineState) -> &'static str {
+    match s {
+        MachineState::Instantiated => "Instantiated",
+        MachineState::InitializationMode => "InitializationMode",
+        MachineState::StepComplete => "StepComplete",
+        MachineState::StepFailed => "StepFailed",
+        MachineState::StepCanceled => "StepCanceled",
+        MachineState::Terminated => "Terminated",
+        MachineState::Error => "Error",
+        MachineState::Fatal => "Fatal",
     }
 }
 
-// The failure paths are out of line and cold, so the success path of every call stays short
-// (fewer registers to save, no formatting code in the hot function).
-
-#[cold]
-#[inline(never)]
-fn illegal_call_sequence<M: Fmi2Model>(inst: &Instance<M>, func: &str) -> fmi2Status {
-    inst.log_status(
-        Status::Error,
-        &format!("{func}: illegal call sequence (state {:?})", inst.machine()),
-    );
-    ERROR
-}
-
-#[cold]
-#[inline(never)]
-fn report_failure<M: Fmi2Model>(inst: &Instance<M>, func: &str, e: Failure) -> fmi2Status {
-    match e {
-        Failure::Error(m) => {
-            inst.log_status(Status::Error, &format!("{func}: {m}"));
-            ERROR
-        }
-        Failure::Discard(m) => {
-            inst.log_status(Status::Discard, &format!("{func}: {m}"));
-            Status::Discard as fmi2Status
-        }
-    }
-}
-
-/// A slice from a C array; `None` for NULL with `n > 0`.
-///
-/// # Safety
-/// If non-NULL, `p` points to `n` valid, initialized `T`s that outlive `'a`.
-unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
-    if n == 0 {
-        Some(&[])
-    } else if p.is_null() {
-        None
-    } else {
-        // SAFETY: non-NULL and, per the contract, valid for `n` elements.
-        Some(unsafe { std::slice::from_raw_parts(p, n) })
-    }
-}
-
-/// A mutable slice from a C array; `None` for NULL with `n > 0`.
-///
-/// # Safety
-/// If non-NULL, `p` points to `n` writable `T`s, not aliased, that outlive `'a`.
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
-    if n == 0 {
-        Some(&mut [])
-    } else if p.is_null() {
-        None
-    } else {
-        // SAFETY: non-NULL and, per the contract, valid and unaliased for `n` elements.
-        Some(unsafe { std::slice::from_raw_parts_mut(p, n) })
-    }
-}
+pub(crate) use fmu_ffi::{slice, slice_mut};
 
 fn null_array<T>() -> Result<T, Failure> {
     Err(Failure::Error(

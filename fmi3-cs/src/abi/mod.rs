@@ -37,9 +37,6 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 use std::ptr;
 
-const ERROR: fmi3Status = Status::Error as fmi3Status;
-const FATAL: fmi3Status = Status::Fatal as fmi3Status;
-
 /// What the core says and does differently for FMI 3.0.
 pub(crate) static API: Api = Api {
     version: "FMI 3.0",
@@ -90,17 +87,7 @@ fn instance_is_send<M: Fmi3Export>() {
     is_send::<Instance<M>>();
 }
 
-fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
-    if let Some(s) = p.downcast_ref::<&str>() {
-        (*s).to_owned()
-    } else if let Some(s) = p.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "non-string panic payload".to_owned()
-    }
-}
-
-/// The common wrapper: NULL check, state check, catch_unwind, logging of failures.
+/// The core's guarded call (`fmu_ffi::with_instance`) with FMI 3.0's state names.
 ///
 /// # Safety
 /// `c` is NULL or a live instance of model `M` (see the module docs).
@@ -110,51 +97,8 @@ pub(crate) unsafe fn with_instance<M: Fmi3Export>(
     allowed_states: u16,
     f: impl FnOnce(&mut Instance<M>) -> Res,
 ) -> fmi3Status {
-    if c.is_null() {
-        return ERROR;
-    }
-    let p = c.cast::<Instance<M>>();
-    let r = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: per this function's contract `p` points to a live Instance<M> that nobody
-        // else accesses during this call.
-        let inst = unsafe { &mut *p };
-        if !inst.state_allowed(allowed_states) {
-            return illegal_call_sequence(inst, func);
-        }
-        match f(inst) {
-            Ok(s) => s as fmi3Status,
-            Err(e) => report_failure(inst, func, e),
-        }
-    }));
-    match r {
-        Ok(s) => s,
-        Err(payload) => {
-            let msg = panic_message(&*payload);
-            let _ = catch_unwind(AssertUnwindSafe(|| {
-                // SAFETY: as above; the closure that panicked no longer borrows the instance.
-                let inst = unsafe { &mut *p };
-                inst.d.machine = MachineState::Fatal;
-                inst.log_status(
-                    Status::Fatal,
-                    &format!("{func}: internal error (panic): {msg}"),
-                );
-            }));
-            FATAL
-        }
-    }
-}
-
-#[cold]
-#[inline(never)]
-fn illegal_call_sequence<M: Fmi3Export>(inst: &Instance<M>, func: &str) -> fmi3Status {
-    inst.log_status(
-        Status::Error,
-        &format!(
-            "{func}: illegal call sequence (state {})",
-            state_name(inst.machine())
-        ),
-    );
-    ERROR
+    // SAFETY: forwarded contract.
+    unsafe { fmu_ffi::with_instance(c, func, allowed_states, state_name, f) as fmi3Status }
 }
 
 /// FMI 3.0's name of a core state (the core's StepComplete is FMI 3.0's Step Mode; FMI 2.0's
@@ -171,50 +115,7 @@ pub(crate) fn state_name(s: MachineState) -> &'static str {
     }
 }
 
-#[cold]
-#[inline(never)]
-fn report_failure<M: Fmi3Export>(inst: &Instance<M>, func: &str, e: Failure) -> fmi3Status {
-    match e {
-        Failure::Error(m) => {
-            inst.log_status(Status::Error, &format!("{func}: {m}"));
-            ERROR
-        }
-        Failure::Discard(m) => {
-            inst.log_status(Status::Discard, &format!("{func}: {m}"));
-            Status::Discard as fmi3Status
-        }
-    }
-}
-
-/// A slice from a C array; `None` for NULL with `n > 0`.
-///
-/// # Safety
-/// If non-NULL, `p` points to `n` valid, initialized `T`s that outlive `'a`.
-pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
-    if n == 0 {
-        Some(&[])
-    } else if p.is_null() {
-        None
-    } else {
-        // SAFETY: non-NULL and, per the contract, valid for `n` elements.
-        Some(unsafe { std::slice::from_raw_parts(p, n) })
-    }
-}
-
-/// A mutable slice from a C array; `None` for NULL with `n > 0`.
-///
-/// # Safety
-/// If non-NULL, `p` points to `n` writable `T`s, not aliased, that outlive `'a`.
-pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
-    if n == 0 {
-        Some(&mut [])
-    } else if p.is_null() {
-        None
-    } else {
-        // SAFETY: non-NULL and, per the contract, valid and unaliased for `n` elements.
-        Some(unsafe { std::slice::from_raw_parts_mut(p, n) })
-    }
-}
+pub(crate) use fmu_ffi::{slice, slice_mut};
 
 /// `fmi3GetVersion`
 pub fn get_version() -> *const c_char {
