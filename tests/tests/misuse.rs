@@ -443,7 +443,7 @@ fn markdown(rows: &[(usize, &Case, String)]) -> String {
          valid call of the life cycle succeeds (or, for the cases marked *custom*, the checks\n\
          given in the test). A NULL component cannot be logged (no instance, no logger); neither\n\
          can a NULL logger.\n\n\
-         Policy (see `fmi2-cs` crate docs): argument and call-sequence errors change nothing and\n\
+         Policy (see the `fmi2-cs` crate docs): argument and call-sequence errors change nothing and\n\
          the host may go on; a discard leaves the instance in stepFailed with its last good\n\
          state; a model error moves it to error; only a panic makes it fatal.\n\n\
          ## Communication points\n\n\
@@ -454,7 +454,7 @@ fn markdown(rows: &[(usize, &Case, String)]) -> String {
          least 8 ulps: masters that count `t += h` (the FMU then computes the same `t + h`: no\n\
          difference), `t = t0 + k h` (fmpy: `start + (n + 1) dt` and `h = next - t`; the\n\
          `uuv::sim` loop) or integer nanoseconds (OSP libcosim: `ns / 1e9`) stay a few ulps off\n\
-         `t_i`; the `fmi2-cs` unit tests run each scheme for 200,000 steps at several start times\n\
+         `t_i`; the `fmu-core` unit tests run each scheme for 200,000 steps at several start times\n\
          and steps and fail with 1 ulp of slack. The second term keeps the slack below half the\n\
          last step, so repeating a point or stepping back is refused at any `t` and `h` (at\n\
          `t_i` = 2e6 s the slack is 7e-9 s). The step must also advance time: `t + h > t` in\n\
