@@ -101,14 +101,13 @@ fn count<M: Fmi3Export>(t: VarType, vrs: &[u32]) -> Result<usize, Failure> {
     Ok(n)
 }
 
-/// Checks `vrs` and `n_values`, writes the core elements into a buffer and calls `f` with
-/// them. `allow_time`: whether `time` may appear (gets); it never reaches `f`.
-fn with_elements<M: Fmi3Export>(
+/// Checks that `vrs` are `t` variables (`time` counting as one Float64) that hold exactly
+/// `n_values` values; returns that number.
+fn check_n_values<M: Fmi3Export>(
     t: VarType,
     vrs: &[u32],
     n_values: usize,
-    f: impl FnOnce(&[u32]) -> Result<Status, Failure>,
-) -> Result<Status, Failure> {
+) -> Result<usize, Failure> {
     let n = count::<M>(t, vrs)?;
     if n != n_values {
         return err(format!(
@@ -117,6 +116,18 @@ fn with_elements<M: Fmi3Export>(
             vrs.len()
         ));
     }
+    Ok(n)
+}
+
+/// Checks `vrs` and `n_values` ([`check_n_values`]), writes the core elements into a buffer
+/// and calls `f` with them. `time` never reaches `f` (the callers handle it first).
+fn with_elements<M: Fmi3Export>(
+    t: VarType,
+    vrs: &[u32],
+    n_values: usize,
+    f: impl FnOnce(&[u32]) -> Result<Status, Failure>,
+) -> Result<Status, Failure> {
+    let n = check_n_values::<M>(t, vrs, n_values)?;
     let fill = |buf: &mut [u32]| {
         let mut k = 0;
         for &vr in vrs {
@@ -180,26 +191,20 @@ fn get_float64_with_time<M: Fmi3Export>(
     vrs: &[u32],
     out: &mut [f64],
 ) -> Result<Status, Failure> {
-    let n = count::<M>(VarType::Real, vrs)?;
-    if n != out.len() {
-        return err(format!(
-            "nValues = {}, but the {} value references hold {n} values (an array counts all \
-             its elements)",
-            out.len(),
-            vrs.len()
-        ));
-    }
+    check_n_values::<M>(VarType::Real, vrs, out.len())?;
     let mut k = 0;
     for &vr in vrs {
-        if vr == TIME_VR {
-            out[k] = i.d.time;
-            k += 1;
-        } else {
-            let len = count::<M>(VarType::Real, &[vr])?;
-            with_elements::<M>(VarType::Real, &[vr], len, |e| {
-                i.get_real(e, &mut out[k..k + len])
-            })?;
-            k += len;
+        match M::fmi3().vrs.resolve(vr) {
+            Some(Target::Var { first, len, .. }) => {
+                let (first, len) = (first as usize, len as usize);
+                i.get_real(&ELEMENTS[first..first + len], &mut out[k..k + len])?;
+                k += len;
+            }
+            // checked above: every other vr is `time`
+            _ => {
+                out[k] = i.d.time;
+                k += 1;
+            }
         }
     }
     Ok(Status::Ok)

@@ -32,11 +32,9 @@ impl<M: Model> Instance<M> {
     #[inline]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Res {
         if let Some(r) = span(vrs, self.d.values.reals.len()) {
-            let below = &M::description().checks().outputs_below[VarType::Real as usize];
             // refreshing for a list that turns out not to be a run is harmless: it computes
             // what any output read would
-            let fresh = below[r.end] == below[r.start] || self.refresh_outputs().is_ok();
-            if fresh && copy_run_finite(out, &self.d.values.reals[r], vrs) {
+            if self.run_fresh(&r) && copy_run_finite(out, &self.d.values.reals[r], vrs) {
                 return Ok(Status::Ok);
             }
         }
@@ -64,14 +62,21 @@ impl<M: Model> Instance<M> {
     #[inline]
     pub fn get_real_run(&mut self, vrs: &[u32], out: &mut [f64]) -> Res {
         debug_assert!(as_run(vrs, usize::MAX).is_some(), "not a run: {vrs:?}");
-        if let Some(r) = span(vrs, self.d.values.reals.len()) {
-            let below = &M::description().checks().outputs_below[VarType::Real as usize];
-            let fresh = below[r.end] == below[r.start] || self.refresh_outputs().is_ok();
-            if fresh && copy_finite(out, &self.d.values.reals[r]) {
-                return Ok(Status::Ok);
-            }
+        if let Some(r) = span(vrs, self.d.values.reals.len())
+            && self.run_fresh(&r)
+            && copy_finite(out, &self.d.values.reals[r])
+        {
+            return Ok(Status::Ok);
         }
         self.get_real(vrs, out)
+    }
+
+    /// Whether the values of the Real run `r` are current: it holds no output (one
+    /// subtraction of prefix counts), or the outputs could be refreshed.
+    #[inline(always)]
+    fn run_fresh(&mut self, r: &std::ops::Range<usize>) -> bool {
+        let below = &M::description().checks().outputs_below[VarType::Real as usize];
+        below[r.end] == below[r.start] || self.refresh_outputs().is_ok()
     }
 
     /// The error of a get whose values include a non-finite output (the first in `vrs`).
