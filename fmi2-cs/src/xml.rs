@@ -244,15 +244,7 @@ pub struct StartOnly {
 impl ScalarVariable {
     pub fn from_var(v: &Variable) -> Self {
         let real_like = matches!(v.kind(), Kind::Real { .. });
-        let (variability, initial) = match v.causality() {
-            Causality::Parameter => ("fixed", Some("exact")),
-            Causality::Constant => ("constant", Some("exact")),
-            Causality::Input => (if real_like { "continuous" } else { "discrete" }, None),
-            Causality::Output => (
-                if real_like { "continuous" } else { "discrete" },
-                Some("calculated"),
-            ),
-        };
+        let (variability, initial) = v.causality().variability_and_initial(real_like);
         let start = v.start_string();
         let mut sv = ScalarVariable {
             name: v.name().to_owned(),

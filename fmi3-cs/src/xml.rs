@@ -152,15 +152,7 @@ fn render(md: &ModelDescription, token: &str) -> String {
         let v0 = g.elements[0];
         let t = v0.var_type();
         let real_like = t == VarType::Real;
-        let (variability, initial) = match v0.causality() {
-            Causality::Parameter => ("fixed", Some("exact")),
-            Causality::Constant => ("constant", Some("exact")),
-            Causality::Input => (if real_like { "continuous" } else { "discrete" }, None),
-            Causality::Output => (
-                if real_like { "continuous" } else { "discrete" },
-                Some("calculated"),
-            ),
-        };
+        let (variability, initial) = v0.causality().variability_and_initial(real_like);
         let starts: Vec<String> = g.elements.iter().filter_map(|v| v.start_string()).collect();
         let x = VarXml {
             name: g.name.to_owned(),

@@ -35,6 +35,18 @@ pub enum Causality {
 }
 
 impl Causality {
+    /// The `variability` and `initial` attributes both FMI versions write for a variable of
+    /// this causality (`real`: a Real/Float64, continuous rather than discrete); inputs get
+    /// no `initial`.
+    pub fn variability_and_initial(self, real: bool) -> (&'static str, Option<&'static str>) {
+        let time_varying = if real { "continuous" } else { "discrete" };
+        match self {
+            Causality::Parameter => ("fixed", Some("exact")),
+            Causality::Constant => ("constant", Some("exact")),
+            Causality::Input => (time_varying, None),
+            Causality::Output => (time_varying, Some("calculated")),
+        }
+    }
     /// The FMI `causality` attribute.
     pub fn as_str(self) -> &'static str {
         match self {
