@@ -54,7 +54,8 @@ unsafe impl GlobalAlloc for CountingAllocator {
 }
 
 /// glibc's heap statistics: bytes currently allocated with malloc (`uordblks`) and in
-/// mmapped chunks (`hblkhd`).
+/// mmapped chunks (`hblkhd`). glibc only: the memory benchmark's measure of the FMUs' heap.
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
 pub fn heap_in_use() -> usize {
     // SAFETY: mallinfo2 has no preconditions and returns a plain struct.
     let m = unsafe { libc::mallinfo2() };

@@ -116,6 +116,15 @@ fn resolved<F>(f: Option<F>, name: &str) -> F {
 }
 
 /// The running executable as a library: what `in_process` loads the FMI functions from.
+#[cfg(unix)]
 fn this_executable() -> libloading::Library {
     libloading::os::unix::Library::this().into()
+}
+
+/// The running executable as a library (Windows: its module handle).
+#[cfg(windows)]
+fn this_executable() -> libloading::Library {
+    libloading::os::windows::Library::this()
+        .expect("the executable's own module handle")
+        .into()
 }

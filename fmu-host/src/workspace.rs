@@ -52,6 +52,12 @@ pub const SOURCE_DIRS: [&str; 8] = [
 
 /// The most recently modified file under [`SOURCE_DIRS`] and its modification time.
 pub fn newest_source() -> Option<(PathBuf, SystemTime)> {
+    newest_file_under(&SOURCE_DIRS)
+}
+
+/// The most recently modified file under the workspace directories `dirs` and its
+/// modification time.
+pub fn newest_file_under(dirs: &[&str]) -> Option<(PathBuf, SystemTime)> {
     fn walk(dir: &Path, best: &mut Option<(PathBuf, SystemTime)>) {
         let Ok(entries) = std::fs::read_dir(dir) else {
             return;
@@ -70,7 +76,7 @@ pub fn newest_source() -> Option<(PathBuf, SystemTime)> {
     }
     let root = workspace_root();
     let mut best = None;
-    for d in SOURCE_DIRS {
+    for d in dirs {
         walk(&root.join(d), &mut best);
     }
     best

@@ -53,7 +53,7 @@ pub fn consecutive<const N: usize>(first: u32) -> [u32; N] {
 
 pub use fmu_host::workspace::{
     SOURCE_DIRS, build_fmus_once, check_fmu_fresh, checked_fmu_path, fmu_dir, fmu_path,
-    newest_source, workspace_root,
+    newest_file_under, newest_source, workspace_root,
 };
 
 pub mod fmi2;

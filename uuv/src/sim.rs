@@ -110,6 +110,40 @@ pub struct Sample {
     pub control: ControlOutput,
 }
 
+/// FNV-1a (64 bit) over the bits of every sample's eta, nu, eta_dot, eta_ddot, tau, e and s,
+/// in that order: a run's fingerprint, equal only if every one of those numbers is equal bit
+/// for bit. Fed one sample at a time, so a master can fingerprint a run without keeping it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TrajectoryHash(u64);
+
+impl Default for TrajectoryHash {
+    fn default() -> Self {
+        TrajectoryHash(0xcbf2_9ce4_8422_2325)
+    }
+}
+
+impl TrajectoryHash {
+    pub fn push(&mut self, s: &Sample) {
+        let (p, c) = (&s.plant, &s.control);
+        for v in [p.eta, p.nu, p.eta_dot, p.eta_ddot, c.tau, c.e, c.s] {
+            for b in v.iter().flat_map(|x| x.to_bits().to_le_bytes()) {
+                self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
+            }
+        }
+    }
+
+    pub fn value(&self) -> u64 {
+        self.0
+    }
+}
+
+/// The [`TrajectoryHash`] of a whole run.
+pub fn trajectory_hash(samples: &[Sample]) -> u64 {
+    let mut h = TrajectoryHash::default();
+    samples.iter().for_each(|s| h.push(s));
+    h.value()
+}
+
 /// The closed loop as a resumable machine: cloning it mid-run and continuing the clone gives
 /// exactly the same samples as continuing the original.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -1,7 +1,7 @@
 //! docs/MODEL.md, "The paper scenario": what a faithful implementation must show.
 
 use uuv::control::{Controller, Ftdsmc, FtdsmcGains, Rho2Source};
-use uuv::sim::{ClosedLoop, SimConfig, SimResult, simulate};
+use uuv::sim::{ClosedLoop, SimConfig, SimResult, simulate, trajectory_hash};
 use uuv::vehicle::VehicleParams;
 
 fn ftdsmc_with(nominal: VehicleParams, rho2: Rho2Source) -> SimConfig {
@@ -113,22 +113,6 @@ fn runs_are_bit_identical_and_resumable() {
             "split run differs from the unbroken run"
         );
     }
-}
-
-/// FNV-1a 64 over the bits of every sample's eta, nu, eta_dot, eta_ddot, tau, e and s.
-fn trajectory_hash(samples: &[uuv::sim::Sample]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for s in samples {
-        let p = &s.plant;
-        let c = &s.control;
-        for v in [p.eta, p.nu, p.eta_dot, p.eta_ddot, c.tau, c.e, c.s] {
-            for b in v.iter().flat_map(|x| x.to_bits().to_le_bytes()) {
-                h ^= u64::from(b);
-                h = h.wrapping_mul(0x0000_0100_0000_01b3);
-            }
-        }
-    }
-    h
 }
 
 /// The paper runs, bit for bit. The hashes were recorded at commit 6b240d4, before the
