@@ -7,7 +7,8 @@
 //!
 //! Invariants after each call: the status is one of the FMI statuses and never
 //! `fmi2Pending`; `fmi2Fatal` (a panic inside the FMU) only for the deliberate
-//! panic-on-step instance; a `fmi2GetReal` that returns OK returns finite values; strings
+//! panic-on-step instance of the test build (the fuzz runs on the binaries users get, where
+//! that instance name is an ordinary one, and on a tenth as many calls on the test build); a `fmi2GetReal` that returns OK returns finite values; strings
 //! returned with OK are non-NULL; the instance can always be freed; no call takes longer
 //! than `UUV_FUZZ_CALL_TIMEOUT_S` (default 60 s; a watchdog aborts with the seed).
 //!
@@ -22,9 +23,12 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
-use uuv_fmu_tests::{Fmu, controller, plant, sys};
+use uuv_fmu_tests::{Fmu, Packaged, controller, plant, sys};
 
 const DEFAULT_CALLS: u64 = 500_000;
+/// The test build (with the panic-on-step hook) gets `1 / TEST_BUILD_SHARE` of the calls on
+/// top of those on the binaries users get.
+const TEST_BUILD_SHARE: u64 = 10;
 const DEFAULT_SEED: u64 = 0x5eed_f00d_2024_0005;
 /// Calls per case (one instance lifetime, with re-instantiations inside).
 const CASE_LEN: usize = 400;
@@ -167,13 +171,19 @@ fn random_call_sequences_never_crash_hang_or_return_nan() {
     let only_case = env_u64("UUV_FUZZ_CASE");
     let progress = watchdog(seed, &CURRENT_CASE, "FMI 2.0");
 
-    // The test build (target/fmu-test): the fuzz also instantiates the panic-on-step instance.
-    let fmus = [plant::ID, controller::ID].map(|id| Fmu::load_path(&fmu_test_path(id)));
+    // The binaries users get, then the test build (target/fmu-test, a tenth as many calls),
+    // where the instance named PANIC_ON_STEP_INSTANCE_NAME panics in fmi2DoStep.
+    let user = [plant::ID, controller::ID].map(Fmu::load);
+    let test = [plant::ID, controller::ID].map(|id| Fmu::load_path(&fmu_test_path(id)));
     let started = Instant::now();
     let mut made = 0;
-    for (i, fmu) in fmus.iter().enumerate() {
-        let n = fmi2::fuzz_fmu(fmu, seed, i as u64, total.div_ceil(2), only_case, &progress);
-        made += n;
+    for (i, fmu) in user.iter().enumerate() {
+        let n = total.div_ceil(2);
+        made += fmi2::fuzz_fmu(fmu, seed, i as u64, n, only_case, &progress, false);
+    }
+    for (i, fmu) in test.iter().enumerate() {
+        let n = (total / TEST_BUILD_SHARE).div_ceil(2);
+        made += fmi2::fuzz_fmu(fmu, seed, 6 + i as u64, n, only_case, &progress, true);
     }
     let secs = started.elapsed().as_secs_f64();
     eprintln!(
@@ -181,7 +191,8 @@ fn random_call_sequences_never_crash_hang_or_return_nan() {
         made as f64 / secs
     );
     if only_case.is_none() {
-        assert!(made >= total, "only {made} of {total} calls made");
+        let want = total + total / TEST_BUILD_SHARE;
+        assert!(made >= want, "only {made} of {want} calls made");
     }
 }
 

@@ -22,7 +22,8 @@ use uuv_fmu_tests::status_name3;
 use uuv_fmu_tests::fmi3::{Fmu3, FmuState3, Instance3, Instantiate3Args, StepOut, VarType, sys};
 use uuv_fmu_tests::misuse::{self, Act, Expect, Host, On};
 use uuv_fmu_tests::{
-    DISCARD, ERROR, FATAL, Log, OK, PANIC_ON_STEP_INSTANCE_NAME, Status, WARNING, controller, plant,
+    DISCARD, ERROR, FATAL, Log, OK, PANIC_ON_STEP_INSTANCE_NAME, Packaged, Status, WARNING,
+    controller, plant,
 };
 
 #[path = "misuse3/args.rs"]
@@ -46,11 +47,19 @@ const H: f64 = 1e-3;
 /// The start time of [`Start::Far`].
 const FAR_T: f64 = 2e6;
 
+/// The binaries users get: every case runs on them, but for the start [`Start::Fatal`].
 fn fmus() -> &'static [Fmu3; 2] {
     static F: OnceLock<[Fmu3; 2]> = OnceLock::new();
-    // The test build (target/fmu-test/fmi3, with the test hook): the tables start instances in
-    // Start::Fatal through the panic-on-step instance.
-    F.get_or_init(|| [plant::ID, controller::ID].map(|id| Fmu3::load_path(&fmu3_test_path(id))))
+    F.get_or_init(|| [plant::ID, controller::ID].map(Fmu3::load))
+}
+
+/// The test build of `f` (target/fmu-test/fmi3, with the test hook): [`Start::Fatal`]
+/// reaches Fatal through its panic-on-step instance, which the binaries users get do not have.
+fn test_build(f: &Fmu3) -> &'static Fmu3 {
+    static F: OnceLock<[Fmu3; 2]> = OnceLock::new();
+    let test = F
+        .get_or_init(|| [plant::ID, controller::ID].map(|id| Fmu3::load_path(&fmu3_test_path(id))));
+    &test[usize::from(!is_plant(f))]
 }
 
 fn is_plant(f: &Fmu3) -> bool {
@@ -190,7 +199,7 @@ fn setup(f: &Fmu3, start: Start, name: &str) -> Instance3 {
                 ..f.args(name)
             })
             .unwrap_or_else(|l| panic!("instantiate: {}", l.dump())),
-        Start::Fatal => f.instantiate(PANIC_ON_STEP_INSTANCE_NAME),
+        Start::Fatal => test_build(f).instantiate(PANIC_ON_STEP_INSTANCE_NAME),
         _ => f.instantiate(name),
     };
     match start {

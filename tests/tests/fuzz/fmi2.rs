@@ -28,6 +28,9 @@ struct Case<'a> {
     trace: bool,
     inst: Option<Instance>,
     panic_instance: bool,
+    /// The FMU is the test build: an instance named `PANIC_ON_STEP_INSTANCE_NAME` panics in
+    /// its step. In the binaries users get, that name is a name like any other.
+    hooks: bool,
     /// Our best guess of the instance time (start time, then t + h after each OK step).
     time: f64,
     start: f64,
@@ -150,7 +153,7 @@ impl Case<'_> {
             args.logging_on = self.rng.pct(30);
             args.visible = self.rng.pct(10);
             args.memory_functions = self.rng.pct(80);
-            let panic = args.name.as_deref() == Some(PANIC_ON_STEP_INSTANCE_NAME);
+            let panic = self.hooks && args.name.as_deref() == Some(PANIC_ON_STEP_INSTANCE_NAME);
             self.calls += 1;
             self.progress.fetch_add(1, Ordering::Relaxed);
             match self.fmu.instantiate_with(args) {
@@ -748,6 +751,7 @@ pub(super) fn fuzz_fmu(
     calls: u64,
     only_case: Option<u64>,
     progress: &Arc<AtomicU64>,
+    hooks: bool,
 ) -> u64 {
     let trace = std::env::var_os("UUV_FUZZ_TRACE").is_some_and(|v| v != "0");
     let n_real = if fmu.id() == plant::ID { 69 } else { 120 };
@@ -763,6 +767,7 @@ pub(super) fn fuzz_fmu(
                 trace,
                 inst: None,
                 panic_instance: false,
+                hooks,
                 time: 0.0,
                 start: 0.0,
                 states: Vec::new(),

@@ -156,7 +156,7 @@ pub(crate) fn cases() -> Vec<Case> {
             "fmi3DoStep",
             Stepping,
             |f, i| {
-                let p = f.instantiate(PANIC_ON_STEP_INSTANCE_NAME);
+                let p = test_build(f).instantiate(PANIC_ON_STEP_INSTANCE_NAME);
                 p.init(0.0);
                 let (s, o) = p.do_step(0.0, H);
                 assert!(o.terminate_simulation, "{o:?}");
@@ -165,6 +165,23 @@ pub(crate) fn cases() -> Vec<Case> {
             },
             FATAL,
             "fmi3DoStep: internal error (panic): test panic",
+            Unchanged,
+        ),
+        case(
+            "the binaries users get have no test hook: the panic-on-step name is a name",
+            Both,
+            "fmi3DoStep",
+            Stepping,
+            |f, i| {
+                let p = f.instantiate(PANIC_ON_STEP_INSTANCE_NAME);
+                p.init(0.0);
+                let (s, o) = p.do_step(0.0, H);
+                assert_eq!(o.last_successful_time, H, "{o:?}");
+                i.log().extend(p.log().take());
+                s
+            },
+            OK,
+            "",
             Unchanged,
         ),
         // -- reset --

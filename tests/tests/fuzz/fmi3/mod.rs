@@ -2,7 +2,7 @@
 //! (`Case`, with its core helpers here, its typed gets and sets in `values` and its
 //! calls in `calls`), the runner and the test.
 
-use super::{CASE_LEN, DEFAULT_CALLS, DEFAULT_SEED, Rng, env_u64, mix, watchdog};
+use super::{CASE_LEN, DEFAULT_CALLS, DEFAULT_SEED, Rng, TEST_BUILD_SHARE, env_u64, mix, watchdog};
 use fmi::fmi3::schema::{
     AbstractVariableTrait, ArrayableVariableTrait, Causality, Dimension, Variable,
 };
@@ -14,7 +14,8 @@ use std::time::Instant;
 use uuv_fmu_tests::fmi3::{Fmu3, FmuState3, Instance3, VarType, sys};
 use uuv_fmu_tests::status_name3;
 use uuv_fmu_tests::{
-    DISCARD, ERROR, FATAL, OK, PANIC_ON_STEP_INSTANCE_NAME, Status, WARNING, controller, plant,
+    DISCARD, ERROR, FATAL, OK, PANIC_ON_STEP_INSTANCE_NAME, Packaged, Status, WARNING, controller,
+    plant,
 };
 
 mod calls;
@@ -104,6 +105,9 @@ struct Case<'a> {
     trace: bool,
     inst: Option<Instance3>,
     panic_instance: bool,
+    /// The FMU is the test build: an instance named `PANIC_ON_STEP_INSTANCE_NAME` panics in
+    /// its step. In the binaries users get, that name is a name like any other.
+    hooks: bool,
     /// The host's model of the instance time.
     time: f64,
     start: f64,
@@ -254,7 +258,7 @@ impl Case<'_> {
                 args.logger = false;
             }
             args.logging_on = self.rng.pct(30);
-            let panic = args.name.as_deref() == Some(PANIC_ON_STEP_INSTANCE_NAME);
+            let panic = self.hooks && args.name.as_deref() == Some(PANIC_ON_STEP_INSTANCE_NAME);
             self.calls += 1;
             self.progress.fetch_add(1, Ordering::Relaxed);
             match self.fmu.instantiate_with(args) {
@@ -465,6 +469,7 @@ fn fuzz_fmu(
     calls: u64,
     only_case: Option<u64>,
     progress: &Arc<AtomicU64>,
+    hooks: bool,
 ) -> u64 {
     let trace = std::env::var_os("UUV_FUZZ_TRACE").is_some_and(|v| v != "0");
     let vars = variables(fmu);
@@ -488,6 +493,7 @@ fn fuzz_fmu(
                 trace,
                 inst: None,
                 panic_instance: false,
+                hooks,
                 time: 0.0,
                 start: 0.0,
                 states: Vec::new(),
@@ -526,20 +532,19 @@ fn fmi3_random_call_sequences_never_crash_hang_or_return_nan() {
     let seed = env_u64("UUV_FUZZ_SEED").unwrap_or(DEFAULT_SEED);
     let only_case = env_u64("UUV_FUZZ_CASE");
     let progress = watchdog(seed, &CURRENT_CASE, "FMI 3.0");
-    // The test build (target/fmu-test/fmi3): the fuzz also instantiates the panic-on-step
-    // instance.
-    let fmus = [plant::ID, controller::ID].map(|id| Fmu3::load_path(&fmu3_test_path(id)));
+    // The binaries users get, then the test build (target/fmu-test/fmi3, a tenth as many
+    // calls), where the instance named PANIC_ON_STEP_INSTANCE_NAME panics in fmi3DoStep.
+    let user = [plant::ID, controller::ID].map(Fmu3::load);
+    let test = [plant::ID, controller::ID].map(|id| Fmu3::load_path(&fmu3_test_path(id)));
     let started = Instant::now();
     let mut made = 0;
-    for (i, fmu) in fmus.iter().enumerate() {
-        made += fuzz_fmu(
-            fmu,
-            seed,
-            3 + i as u64,
-            total.div_ceil(2),
-            only_case,
-            &progress,
-        );
+    for (i, fmu) in user.iter().enumerate() {
+        let n = total.div_ceil(2);
+        made += fuzz_fmu(fmu, seed, 3 + i as u64, n, only_case, &progress, false);
+    }
+    for (i, fmu) in test.iter().enumerate() {
+        let n = (total / TEST_BUILD_SHARE).div_ceil(2);
+        made += fuzz_fmu(fmu, seed, 8 + i as u64, n, only_case, &progress, true);
     }
     let secs = started.elapsed().as_secs_f64();
     eprintln!(
@@ -547,6 +552,7 @@ fn fmi3_random_call_sequences_never_crash_hang_or_return_nan() {
         made as f64 / secs
     );
     if only_case.is_none() {
-        assert!(made >= total, "only {made} of {total} calls made");
+        let want = total + total / TEST_BUILD_SHARE;
+        assert!(made >= want, "only {made} of {want} calls made");
     }
 }
