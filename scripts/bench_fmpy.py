@@ -30,15 +30,12 @@ import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "python"))
+import numpy as np
+from fmpy.fmi2 import fmi2Real, fmi2True, fmi2ValueReference
 
-import numpy as np  # noqa: E402
-from fmpy.fmi2 import fmi2Real, fmi2True, fmi2ValueReference  # noqa: E402
-
-from uuvfmu import N_AXES, names  # noqa: E402
-from uuvfmu import scenario as sc  # noqa: E402
-from uuvfmu.master import open_slave, set_values  # noqa: E402
+from uuvfmu import N_AXES, fmus, names
+from uuvfmu import scenario as sc
+from uuvfmu.master import open_slave, set_values
 
 NOOP_C = r"""
 #include <stddef.h>
@@ -146,9 +143,8 @@ def run(plant_fmu: str, controller_fmu: str, mode: int, t_end: float, h: float,
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    fmu_dir = Path(os.environ.get("UUV_FMU_DIR", ROOT / "target" / "fmu"))
-    ap.add_argument("--plant", default=str(fmu_dir / "uuv_plant.fmu"))
-    ap.add_argument("--controller", default=str(fmu_dir / "uuv_controller.fmu"))
+    ap.add_argument("--plant", default=str(fmus.fmu_dir() / fmus.PLANT))
+    ap.add_argument("--controller", default=str(fmus.fmu_dir() / fmus.CONTROLLER))
     ap.add_argument("--t-end", type=float, default=100.0)
     ap.add_argument("--h", type=float, default=1e-3)
     ap.add_argument("--repeat", type=int, default=3)

@@ -6,12 +6,9 @@ expects "Float64" (fmpy/container_fmu/__init__.py, write_configuration, connecti
 generated resources/container.json is patched inside the zip. Details and the coupling scheme
 in python/uuvfmu/container.py."""
 import argparse
-import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "python"))
-
-from uuvfmu import container, fmus  # noqa: E402
+from uuvfmu import container, fmus
 
 
 def main(argv=None):

@@ -3,12 +3,9 @@
 resources/uuv_controller.fmu) for the paper scenario; runs in fmpy.ssp and libcosim.
 See python/uuvfmu/ssp.py for what each importer accepts."""
 import argparse
-import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "python"))
-
-from uuvfmu import fmus, ssp  # noqa: E402
+from uuvfmu import fmus, ssp
 
 
 def main(argv=None):

@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import N_AXES
+from .names import element_name
 
 NS = 1_000_000_000
 
@@ -46,12 +47,11 @@ class CosimResult:
     slaves: dict = field(default_factory=dict)
 
     def vector(self, comp: str, base: str, n: int = N_AXES) -> np.ndarray:
-        from .names import PATTERNS_FOR_RESULT
-        for pat in PATTERNS_FOR_RESULT:
-            keys = [f"{comp}." + pat.format(b=base, i=i + 1) for i in range(n)]
-            if all(k in self.series for k in keys):
-                return np.column_stack([self.series[k] for k in keys])
-        raise KeyError(f"{comp}.{base} not recorded")
+        keys = [f"{comp}." + element_name(base, i + 1) for i in range(n)]
+        missing = [k for k in keys if k not in self.series]
+        if missing:
+            raise KeyError(f"{comp}.{base} not recorded (missing {missing})")
+        return np.column_stack([self.series[k] for k in keys])
 
 
 def run_ssp(ssp_path, t_end: float = 100.0, h: float = 1e-3, record=None) -> CosimResult:
@@ -79,17 +79,14 @@ def run_ssp(ssp_path, t_end: float = 100.0, h: float = 1e-3, record=None) -> Cos
     for comp, bases in record.items():
         idx = slaves[comp]
         vars_ = {v.name.decode(): v.reference for v in execution.slave_variables(idx)}
-        from .names import PATTERNS_FOR_RESULT
         for base in bases:
-            for pat in PATTERNS_FOR_RESULT:
-                keys = [pat.format(b=base, i=i + 1) for i in range(N_AXES)]
-                if all(k in vars_ for k in keys):
-                    for k in keys:
-                        wanted[f"{comp}.{k}"] = (idx, vars_[k])
-                        obs.start_time_series(idx, vars_[k], CosimVariableType.REAL)
-                    break
-            else:
-                raise KeyError(f"libcosim: {comp} has no vector {base}")
+            keys = [element_name(base, i + 1) for i in range(N_AXES)]
+            missing = [k for k in keys if k not in vars_]
+            if missing:
+                raise KeyError(f"libcosim: {comp} has no vector {base} (missing {missing})")
+            for k in keys:
+                wanted[f"{comp}.{k}"] = (idx, vars_[k])
+                obs.start_time_series(idx, vars_[k], CosimVariableType.REAL)
 
     n_steps = int(round(t_end / h))
     wall0 = _time.perf_counter()

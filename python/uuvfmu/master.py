@@ -304,9 +304,9 @@ def run_closed_loop(plant_fmu, controller_fmu, mode: int, t_end: float = 100.0, 
     if scenario:
         pv = sc.scenario_params(plant_fmu, controller_fmu, mode=mode)
     else:
-        pv = {"plant": {}, "controller": sc.expand(controller_fmu, {"mode": mode}, strict=True)}
-    pv["plant"].update(sc.expand(plant_fmu, extra["plant"], strict=True))
-    pv["controller"].update(sc.expand(controller_fmu, extra["controller"], strict=True))
+        pv = {"plant": {}, "controller": sc.expand(controller_fmu, {"mode": mode})}
+    pv["plant"].update(sc.expand(plant_fmu, extra["plant"]))
+    pv["controller"].update(sc.expand(controller_fmu, extra["controller"]))
 
     n_steps = int(round(t_end / h))
     n = N_AXES

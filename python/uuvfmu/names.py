@@ -1,7 +1,8 @@
 """Resolve variable names and value references from a modelDescription.xml.
 
-Every name the Python side uses is looked up here, so a renaming in the Rust adapters
-(e.g. `eta[1]` vs `eta_1`, `w` vs `omega_ref`) touches only this file.
+Every name the Python side uses is looked up here, by the one naming rule of the FMUs'
+variable tables (README, "The FMUs' variables"): a name that is not in the model description
+is an error naming it, never a guess at another spelling.
 
 FMI 2.0 and FMI 3.0: in the FMI 2.0 FMUs a 5-vector is five scalar variables `x[1]`..`x[5]`
 (`vector_names`, `vector_vrs`); in the FMI 3.0 FMUs it is one array variable `x` with
@@ -18,13 +19,6 @@ from fmpy import read_model_description
 
 from . import N_AXES
 
-# Alternative spellings of parameters whose final name was not fixed when this was written.
-ALIASES = {
-    "w": ("w", "omega_ref", "omega", "w_ref"),
-    "omega_ref": ("omega_ref", "w", "omega", "w_ref"),
-}
-
-
 @lru_cache(maxsize=None)
 def _md(fmu_path: str):
     return read_model_description(fmu_path, validate=False)
@@ -38,16 +32,21 @@ def variables(fmu_path) -> dict:
     return {v.name: v for v in model_description(fmu_path).modelVariables}
 
 
+def element_name(base: str, i: int) -> str:
+    """FMI 2.0: the name of element i (1-based) of the vector `base`, e.g. eta[1]."""
+    return f"{base}[{i}]"
+
+
 def vector_names(fmu_path, base: str, n: int = N_AXES) -> list[str]:
-    """Names of the n components of a vector variable, e.g. eta -> eta[1]..eta[5]."""
+    """FMI 2.0: the names of the n scalar elements of a vector variable, eta -> eta[1]..eta[5]."""
     vs = variables(fmu_path)
-    for pattern in ("{b}[{i}]", "{b}_{i}", "{b}{i}", "{b}[{j}]", "{b}_{j}"):
-        names = [pattern.format(b=base, i=i + 1, j=i) for i in range(n)]
-        if all(nm in vs for nm in names):
-            return names
-    candidates = sorted(nm for nm in vs if nm.startswith(base))
-    raise KeyError(f"{Path(fmu_path).name}: no vector '{base}' with {n} elements; "
-                   f"names starting with '{base}': {candidates[:12]}")
+    names = [element_name(base, i + 1) for i in range(n)]
+    missing = [nm for nm in names if nm not in vs]
+    if missing:
+        candidates = sorted(nm for nm in vs if nm.startswith(base))
+        raise KeyError(f"{Path(fmu_path).name}: no vector '{base}' with {n} elements "
+                       f"(missing {missing}); names starting with '{base}': {candidates[:12]}")
+    return names
 
 
 def vector_vrs(fmu_path, base: str, n: int = N_AXES) -> list[int]:
@@ -90,11 +89,10 @@ def group_vrs(fmu_path, bases, n: int = N_AXES) -> tuple[list[int], int]:
 
 
 def scalar_name(fmu_path, name: str) -> str:
-    vs = variables(fmu_path)
-    for cand in ALIASES.get(name, (name,)):
-        if cand in vs:
-            return cand
-    raise KeyError(f"{Path(fmu_path).name}: no variable '{name}' (tried {ALIASES.get(name, (name,))})")
+    """`name`, checked: a variable of the FMU."""
+    if name not in variables(fmu_path):
+        raise KeyError(f"{Path(fmu_path).name}: no variable '{name}'")
+    return name
 
 
 def variable(fmu_path, name: str):
@@ -144,6 +142,3 @@ def coerce(var, value):
         return bool(value)
     return str(value)
 
-
-# name patterns tried when a result (libcosim, fmpy SSP, container) is keyed by variable name
-PATTERNS_FOR_RESULT = ("{b}[{i}]", "{b}_{i}", "{b}{i}")

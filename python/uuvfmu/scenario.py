@@ -1,7 +1,7 @@
 """The paper scenario (docs/MODEL.md, "The paper scenario") as explicit parameter values.
 
-Values are applied by name; a name the FMU does not have is skipped (with `strict=False`)
-so that the vehicle constants can stay at the FMUs' own defaults, which are the scenario's.
+Values are applied by name; a name the FMU does not have is an error naming it. The vehicle
+constants are not listed: they stay at the FMUs' own defaults, which are the scenario's.
 """
 from __future__ import annotations
 
@@ -21,42 +21,29 @@ PAPER = {
     "controller": {
         "mode": 1,          # 1 = FTDSMC, 2 = PD
         "reference": 1,     # 1 = paper trajectory
-        "w": 0.01,          # reference frequency [rad/s] (may be called omega_ref)
+        "w": 0.01,          # reference frequency [rad/s]
     },
 }
 
 
-def expand(fmu_path, params: dict, strict: bool = False) -> dict[str, object]:
-    """{'eta_0': [..5..], 'w': .01} -> {'eta_0[1]': 0.0, ..., 'omega_ref': 0.01}, typed by the FMU.
+def expand(fmu_path, params: dict[str, object]) -> dict[str, object]:
+    """{'eta_0': [..5..], 'w': .01} -> {'eta_0[1]': 0.0, ..., 'w': 0.01}, typed by the FMU.
 
-    FMI 3.0 FMUs keep a vector whole: {'eta_0': [0.0, ..., 0.0]} (one array variable)."""
+    FMI 3.0 FMUs keep a vector whole: {'eta_0': [0.0, ..., 0.0]} (one array variable).
+    KeyError, naming the variable, for a name the FMU does not have."""
     vs = names.variables(fmu_path)
     fmi3 = names.is_fmi3(fmu_path)
-    out = {}
+    out: dict[str, object] = {}
     for key, value in params.items():
         if isinstance(value, (list, tuple)):
-            try:
-                if fmi3:
-                    var = names.array_variable(fmu_path, key, len(value))
-                else:
-                    vec = names.vector_names(fmu_path, key, len(value))
-            except KeyError:
-                if strict:
-                    raise
-                continue
             if fmi3:
+                var = names.array_variable(fmu_path, key, len(value))
                 out[key] = [names.coerce(var, v) for v in value]
-                continue
-            for nm, v in zip(vec, value):
-                out[nm] = names.coerce(vs[nm], v)
+            else:
+                for nm, v in zip(names.vector_names(fmu_path, key, len(value)), value):
+                    out[nm] = names.coerce(vs[nm], v)
         else:
-            try:
-                nm = key if key in vs else names.scalar_name(fmu_path, key)
-            except KeyError:
-                if strict:
-                    raise
-                continue
-            out[nm] = names.coerce(vs[nm], value)
+            out[key] = names.coerce(vs[names.scalar_name(fmu_path, key)], value)
     return out
 
 

@@ -8,16 +8,14 @@ printed in the terminal summary.
 """
 from __future__ import annotations
 
-import sys
 import time
 from pathlib import Path
 
 import pytest
 
-REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "python"))
+from uuvfmu import fmus
 
-from uuvfmu import fmus  # noqa: E402
+REPO = Path(__file__).resolve().parents[2]
 
 T_END = 100.0
 H = 1e-3

@@ -1,8 +1,9 @@
-"""scripts/run_demo.py, short (5 s), writes every promised file; its FMI 3.0 runs equal the
-FMI 2.0 runs bit for bit."""
+"""`uuvfmu demo` (what scripts/demo runs), short (5 s), writes every promised file; its FMI 3.0
+runs equal the FMI 2.0 runs bit for bit."""
 import csv
 import subprocess
 import sys
+from pathlib import Path
 
 from conftest import REPO, timed
 
@@ -13,9 +14,12 @@ FILES = ["ftdsmc.csv", "pd.csv", "fig3_ftdsmc_trajectory.png", "fig4_ftdsmc_erro
 
 def test_demo_short(tmp_path, plant_fmu, controller_fmu):
     out = tmp_path / "results"
-    with timed("scripts/run_demo.py --t-end 5"):
-        p = subprocess.run([sys.executable, str(REPO / "scripts" / "run_demo.py"), "--t-end", "5",
-                            "--out", str(out)], capture_output=True, text=True, timeout=900, cwd=REPO)
+    # The console command the venv's editable install of python/ put beside its python.
+    command = Path(sys.executable).parent / "uuvfmu"
+    assert command.is_file(), f"{command}: no uuvfmu command (scripts/venv installs it)"
+    with timed("uuvfmu demo --t-end 5"):
+        p = subprocess.run([str(command), "demo", "--t-end", "5", "--out", str(out)],
+                           capture_output=True, text=True, timeout=900, cwd=REPO)
     assert p.returncode == 0, p.stdout[-4000:] + p.stderr[-4000:]
     for f in FILES:
         assert (out / f).is_file(), f

@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """The paper scenario (100 s, 1 ms) through the FMUs: FTDSMC (mode 1) and PD (mode 2) with the
 fmpy master on the FMI 2.0 FMUs, the same two runs on the FMI 3.0 FMUs (fmpy FMU3Slave) compared
 with them bit for bit, then the same FTDSMC loop through libcosim (SSP), fmpy.ssp (SSP) and
@@ -7,26 +6,25 @@ ftdsmc.csv, pd.csv, fig3_ftdsmc_trajectory.png, fig4_ftdsmc_error.png, fig5_pd_t
 fig6_pd_error.png, control_effort.png, metrics.csv, comparison.csv (every host against the
 FMI 2.0 fmpy run of its controller: max |d eta| per axis) and fmi3_vs_fmi2.csv (per controller and signal: bit
 identical or not, max |difference|)."""
+from __future__ import annotations
+
 import argparse
 import csv
-import sys
 import time
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / "python"))
-
-from uuvfmu import AXES, compare, container, fmus, results, ssp  # noqa: E402
-from uuvfmu.master import run_closed_loop  # noqa: E402
+from . import AXES, compare, container, fmus, results, ssp
+from .master import Result, run_closed_loop
 
 
-def progress(label):
-    def cb(t, wall):
+def progress(label: str) -> Callable[[float, float], None]:
+    def cb(t: float, wall: float) -> None:
         print(f"  [{label}] t = {t:7.2f} s simulated, {wall:6.2f} s wall", flush=True)
     return cb
 
 
-def run_fmi3(name, mode, ref, t_end, h, every):
+def run_fmi3(name: str, mode: int, ref: Result, t_end: float, h: float, every: float):
     """The same run through the FMI 3.0 FMUs (fmpy FMU3Slave), compared with the FMI 2.0 run
     `ref` sample by sample. Returns the comparison.csv row and the RunDifference (None if the
     run failed)."""
@@ -47,15 +45,19 @@ def run_fmi3(name, mode, ref, t_end, h, every):
     return (label, d.max_abs_diff["eta"], d.samples, wall, "ok"), d
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__)
+def add_arguments(ap: argparse.ArgumentParser) -> None:
+    """The demo's options (`uuvfmu demo --help`)."""
     ap.add_argument("--t-end", type=float, default=100.0)
     ap.add_argument("--step", type=float, default=1e-3)
-    ap.add_argument("--out", type=Path, default=REPO / "results")
+    ap.add_argument("--out", type=Path, default=Path("results"),
+                    help="output folder (default: results/ under the current directory)")
     ap.add_argument("--skip-hosts", action="store_true",
                     help="no libcosim / fmpy.ssp / container runs (the fmpy master runs only)")
     ap.add_argument("--skip-fmi3", action="store_true", help="no FMI 3.0 runs")
-    a = ap.parse_args(argv)
+
+
+def run(a: argparse.Namespace) -> int:
+    """Runs the demo with the options of [`add_arguments`]; 0 if every host ran."""
     out, h, t_end = a.out, a.step, a.t_end
     out.mkdir(parents=True, exist_ok=True)
     plant, ctrl = fmus.plant(), fmus.controller()
@@ -130,5 +132,8 @@ def main(argv=None):
     return 0
 
 
-if __name__ == "__main__":
-    sys.exit(main())
+def main(argv: Sequence[str] | None = None) -> int:
+    """`uuvfmu demo` as a function."""
+    ap = argparse.ArgumentParser(description=__doc__)
+    add_arguments(ap)
+    return run(ap.parse_args(argv))
