@@ -12,6 +12,9 @@ Modules:
 import os
 from pathlib import Path
 
+# What the functions take as a file or folder: a str or any path-like (pathlib.Path, ...).
+PathArg = str | os.PathLike[str]
+
 REPO = Path(__file__).resolve().parents[2]
 FMU_DIR = REPO / "target" / "fmu"
 AXES = ("surge", "sway", "heave", "pitch", "yaw")

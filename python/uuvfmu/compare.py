@@ -13,23 +13,29 @@ so that uuvfmu.results.align can pair it with the master's t_k = k h.
 from __future__ import annotations
 
 import time as _time
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from . import names
+from . import PathArg, names
+
+if TYPE_CHECKING:
+    from .cosim import CosimResult
 
 
-def _eta_cols(plant_fmu, prefix="plant."):
+def _eta_cols(plant_fmu: PathArg, prefix: str = "plant.") -> list[str]:
     return [prefix + nm for nm in names.vector_names(plant_fmu, "eta")]
 
 
-def libcosim_eta(ssp_path, plant_fmu, t_end, h):
+def libcosim_eta(ssp_path: PathArg, plant_fmu: PathArg, t_end: float,
+                 h: float) -> tuple[np.ndarray, np.ndarray, CosimResult]:
     from .cosim import run_ssp
     r = run_ssp(ssp_path, t_end=t_end, h=h)
     return r.t, r.vector("plant", "eta"), r
 
 
-def fmpy_ssp_eta(ssp_path, plant_fmu, t_end, h):
+def fmpy_ssp_eta(ssp_path: PathArg, plant_fmu: PathArg, t_end: float,
+                 h: float) -> tuple[np.ndarray, np.ndarray, dict[str, float | np.ndarray]]:
     from fmpy.ssp.simulation import simulate_ssp
     from .ssp import fmpy_parameter_set
     w0 = _time.perf_counter()
@@ -40,7 +46,8 @@ def fmpy_ssp_eta(ssp_path, plant_fmu, t_end, h):
     return res["time"] + h, eta, {"wall_time": wall, "result": res}
 
 
-def container_eta(container_fmu, plant_fmu, t_end, h):
+def container_eta(container_fmu: PathArg, plant_fmu: PathArg, t_end: float,
+                  h: float) -> tuple[np.ndarray, np.ndarray, dict[str, float | np.ndarray]]:
     from fmpy import simulate_fmu
     w0 = _time.perf_counter()
     cols = _eta_cols(plant_fmu)

@@ -40,7 +40,7 @@ import uuid
 import zipfile
 from pathlib import Path
 
-from . import names, scenario
+from . import PathArg, names, scenario
 
 
 def _patch_connection_types(fmu_path: Path) -> int:
@@ -70,7 +70,7 @@ def _patch_connection_types(fmu_path: Path) -> int:
     return fixed
 
 
-def build_container(plant_fmu, controller_fmu, out_path, mode: int = 1,
+def build_container(plant_fmu: PathArg, controller_fmu: PathArg, out_path: PathArg, mode: int = 1,
                     t_end: float = scenario.T_END, h: float = scenario.H) -> Path:
     from fmpy import read_model_description
     from fmpy.container_fmu.cli import create_container_fmu
@@ -94,7 +94,7 @@ def build_container(plant_fmu, controller_fmu, out_path, mode: int = 1,
     mappings = {}
     outputs = []
 
-    def expose(component: str, fmu, base: str):
+    def expose(component: str, fmu: PathArg, base: str) -> None:
         c, vs = comp[component]
         for nm in names.vector_names(fmu, base):
             mv = ModelVariable(type="Real", variability="continuous", causality="output",

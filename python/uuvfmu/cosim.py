@@ -28,11 +28,12 @@ docs/ARCHITECTURE.md. Values are recorded after each step.
 from __future__ import annotations
 
 import time as _time
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import N_AXES
+from . import N_AXES, PathArg
 from .names import element_name
 
 NS = 1_000_000_000
@@ -41,10 +42,10 @@ NS = 1_000_000_000
 @dataclass
 class CosimResult:
     t: np.ndarray
-    series: dict              # "plant.eta[1]" -> values at t
+    series: dict[str, np.ndarray]     # "plant.eta[1]" -> values at t
     wall_time: float
     n_slaves: int
-    slaves: dict = field(default_factory=dict)
+    slaves: dict[str, int] = field(default_factory=dict)     # instance name -> slave index
 
     def vector(self, comp: str, base: str, n: int = N_AXES) -> np.ndarray:
         keys = [f"{comp}." + element_name(base, i + 1) for i in range(n)]
@@ -54,7 +55,8 @@ class CosimResult:
         return np.column_stack([self.series[k] for k in keys])
 
 
-def run_ssp(ssp_path, t_end: float = 100.0, h: float = 1e-3, record=None) -> CosimResult:
+def run_ssp(ssp_path: PathArg, t_end: float = 100.0, h: float = 1e-3,
+            record: Mapping[str, Sequence[str]] | None = None) -> CosimResult:
     """Run the SSP in libcosim to t_end; record the time series of `record`
     ({"plant": [names], "controller": [names]}; default: plant eta/nu, controller e/tau/eta_d)."""
     from libcosimpy.CosimEnums import CosimVariableType

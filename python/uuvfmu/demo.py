@@ -14,8 +14,14 @@ import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
+import numpy as np
+
 from . import AXES, compare, container, fmus, results, ssp
 from .master import Result, run_closed_loop
+from .results import RunDifference
+
+# A row of comparison.csv: (host, max |d eta| per axis, samples, wall time [s], status).
+ComparisonRow = tuple[str, np.ndarray | list[float], int, float, str]
 
 
 def progress(label: str) -> Callable[[float, float], None]:
@@ -24,7 +30,8 @@ def progress(label: str) -> Callable[[float, float], None]:
     return cb
 
 
-def run_fmi3(name: str, mode: int, ref: Result, t_end: float, h: float, every: float):
+def run_fmi3(name: str, mode: int, ref: Result, t_end: float, h: float,
+             every: float) -> tuple[ComparisonRow, RunDifference | None]:
     """The same run through the FMI 3.0 FMUs (fmpy FMU3Slave), compared with the FMI 2.0 run
     `ref` sample by sample. Returns the comparison.csv row and the RunDifference (None if the
     run failed)."""
@@ -63,9 +70,10 @@ def run(a: argparse.Namespace) -> int:
     plant, ctrl = fmus.plant(), fmus.controller()
     every = min(10.0, t_end / 2) if t_end < 20 else 10.0
 
-    runs = {}
-    comp_rows = []      # (host, max |d eta| per axis, samples, wall, status)
-    fmi3_rows = []      # (controller, RunDifference)
+    runs: dict[str, Result] = {}
+    comp_rows: list[ComparisonRow] = []                 # (host, max |d eta| per axis, samples, wall, status)
+    fmi3_rows: list[tuple[str, RunDifference]] = []     # (controller, RunDifference)
+    d: RunDifference | np.ndarray | list[float]         # a RunDifference, then a max |d eta| per axis
     for name, mode in (("ftdsmc", 1), ("pd", 2)):
         print(f"{name.upper()} (mode {mode}) through fmpy (FMI 2.0), {t_end:g} s at h = {h:g} s", flush=True)
         r = run_closed_loop(plant, ctrl, mode, t_end=t_end, h=h, progress=progress(name), progress_every=every)

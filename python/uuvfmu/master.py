@@ -39,16 +39,18 @@ import functools
 import math
 import shutil
 import time as _time
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
+from typing import cast
 
 import numpy as np
 from fmpy import extract
 from fmpy.fmi2 import FMU2Slave, fmi2Real, fmi2ValueReference, fmi2True
 from fmpy.fmi3 import FMU3Slave, fmi3Boolean, fmi3Float64, fmi3ValueReference
 
-from . import N_AXES, names
+from . import N_AXES, PathArg, names
+from .scenario import Params, Value
 
 _EXTRACTED: dict[str, str] = {}
 
@@ -59,7 +61,7 @@ CONTROLLER_OUTPUTS = ("tau", "e", "s", "eta_d")           # first = the plant's 
 PLANT_INPUTS = ("tau",)
 
 
-def _cleanup():
+def _cleanup() -> None:
     for d in _EXTRACTED.values():
         shutil.rmtree(d, ignore_errors=True)
     _EXTRACTED.clear()
@@ -68,7 +70,7 @@ def _cleanup():
 atexit.register(_cleanup)
 
 
-def extracted(fmu_path) -> str:
+def extracted(fmu_path: PathArg) -> str:
     """Unzip directory of an FMU, extracted once per process (keyed by path and mtime)."""
     p = Path(fmu_path).resolve()
     key = f"{p}:{p.stat().st_mtime_ns}"
@@ -77,7 +79,7 @@ def extracted(fmu_path) -> str:
     return _EXTRACTED[key]
 
 
-def open_slave(fmu_path, instance_name: str) -> FMU2Slave | FMU3Slave:
+def open_slave(fmu_path: PathArg, instance_name: str) -> FMU2Slave | FMU3Slave:
     """An instantiated FMU2Slave or FMU3Slave, by the FMU's fmiVersion."""
     md = names.model_description(fmu_path)
     cls = FMU3Slave if names.is_fmi3(fmu_path) else FMU2Slave
@@ -90,14 +92,14 @@ def open_slave(fmu_path, instance_name: str) -> FMU2Slave | FMU3Slave:
     return slave
 
 
-def set_values(slave: FMU2Slave | FMU3Slave, fmu_path, values: dict) -> None:
+def set_values(slave: FMU2Slave | FMU3Slave, fmu_path: PathArg, values: Mapping[str, Value]) -> None:
     """Set {name: value} by the FMI type of each variable, one call per type.
 
     FMI 3.0: an array variable takes a list of all its elements ({'eta_0': [0.0] * 5}, as
     uuvfmu.scenario.expand gives it); FMI 2.0: scalars only ({'eta_0[1]': 0.0, ...})."""
     vs = names.variables(fmu_path)
     fmi3 = isinstance(slave, FMU3Slave)
-    groups: dict[str, tuple[list, list]] = {}
+    groups: dict[str, tuple[list[int], list[names.Scalar]]] = {}
     for nm, value in values.items():
         v = vs[nm]
         t = v.type
@@ -145,18 +147,18 @@ class _Slave:
 
     fmi_version = ""
 
-    def __init__(self, fmu_path: str, instance_name: str):
+    def __init__(self, fmu_path: str, instance_name: str) -> None:
         self.fmu, self.name = fmu_path, instance_name
         self.slave = open_slave(fmu_path, instance_name)
 
-    def initialize(self, t_end: float, values: dict) -> None:
+    def initialize(self, t_end: float, values: Mapping[str, Value]) -> None:
         raise NotImplementedError
 
-    def getter(self, bases, buf) -> Callable[[], object]:
+    def getter(self, bases: Sequence[str], buf: ctypes.Array[ctypes.c_double]) -> Callable[[], object]:
         """get(): all values of the vectors `bases` into buf[0:count], one call."""
         raise NotImplementedError
 
-    def setter(self, bases, buf) -> Callable[[], object]:
+    def setter(self, bases: Sequence[str], buf: ctypes.Array[ctypes.c_double]) -> Callable[[], object]:
         """set(): buf[0:count] into the vectors `bases`, one call."""
         raise NotImplementedError
 
@@ -176,23 +178,23 @@ class _Fmi2Slave(_Slave):
 
     fmi_version = "2.0"
 
-    def initialize(self, t_end: float, values: dict) -> None:
+    def initialize(self, t_end: float, values: Mapping[str, Value]) -> None:
         s = self.slave
         s.setupExperiment(startTime=0.0, stopTime=t_end)
         s.enterInitializationMode()
         set_values(s, self.fmu, values)
         s.exitInitializationMode()
 
-    def _refs(self, bases):
+    def _refs(self, bases: Sequence[str]) -> tuple[ctypes.Array[ctypes.c_uint], int]:
         vrs, n_values = names.group_vrs(self.fmu, bases)
         return (fmi2ValueReference * len(vrs))(*vrs), n_values
 
-    def getter(self, bases, buf) -> Callable[[], object]:
+    def getter(self, bases: Sequence[str], buf: ctypes.Array[ctypes.c_double]) -> Callable[[], object]:
         """get(): fmi2GetReal of the 5 scalar references of each vector into buf."""
         vr, n = self._refs(bases)
         return functools.partial(self.slave.fmi2GetReal, self.slave.component, vr, n, buf)
 
-    def setter(self, bases, buf) -> Callable[[], object]:
+    def setter(self, bases: Sequence[str], buf: ctypes.Array[ctypes.c_double]) -> Callable[[], object]:
         vr, n = self._refs(bases)
         return functools.partial(self.slave.fmi2SetReal, self.slave.component, vr, n, buf)
 
@@ -211,22 +213,22 @@ class _Fmi3Slave(_Slave):
 
     fmi_version = "3.0"
 
-    def initialize(self, t_end: float, values: dict) -> None:
+    def initialize(self, t_end: float, values: Mapping[str, Value]) -> None:
         s = self.slave
         s.enterInitializationMode(tolerance=None, startTime=0.0, stopTime=t_end)
         set_values(s, self.fmu, values)
         s.exitInitializationMode()
 
-    def _refs(self, bases):
+    def _refs(self, bases: Sequence[str]) -> tuple[ctypes.Array[ctypes.c_uint], int, int]:
         vrs, n_values = names.group_vrs(self.fmu, bases)
         return (fmi3ValueReference * len(vrs))(*vrs), len(vrs), n_values
 
-    def getter(self, bases, buf) -> Callable[[], object]:
+    def getter(self, bases: Sequence[str], buf: ctypes.Array[ctypes.c_double]) -> Callable[[], object]:
         """get(): fmi3GetFloat64([vr_a, vr_b, ...], nValues = all their elements) into buf."""
         vr, n_vr, n = self._refs(bases)
         return functools.partial(self.slave.fmi3GetFloat64, self.slave.component, vr, n_vr, buf, n)
 
-    def setter(self, bases, buf) -> Callable[[], object]:
+    def setter(self, bases: Sequence[str], buf: ctypes.Array[ctypes.c_double]) -> Callable[[], object]:
         vr, n_vr, n = self._refs(bases)
         return functools.partial(self.slave.fmi3SetFloat64, self.slave.component, vr, n_vr, buf, n)
 
@@ -262,26 +264,27 @@ class Result:
     tau: np.ndarray
     s: np.ndarray
     wall_time: float = 0.0
-    metrics: dict = field(default_factory=dict)
+    metrics: dict[str, np.ndarray] = field(default_factory=dict)
     fmi_version: str = "2.0"      # the FMUs' FMI version ("2.0", "3.0"; "2.0/3.0" = plant/controller)
 
 
-def _split_params(params):
+def _split_params(params: Mapping[str, Value | dict[str, Value]] | None) -> dict[str, Params]:
     """Accept {'plant': {...}, 'controller': {...}} and/or {'plant.x': v, 'controller.y': v}."""
-    out = {"plant": {}, "controller": {}}
+    out: dict[str, Params] = {"plant": {}, "controller": {}}
     for k, v in (params or {}).items():
         if k in out and isinstance(v, dict):
             out[k].update(v)
         elif "." in k and k.split(".", 1)[0] in out:
             comp, nm = k.split(".", 1)
-            out[comp][nm] = v
+            out[comp][nm] = cast(Value, v)     # a 'component.name' key takes one value
         else:
             raise KeyError(f"parameter '{k}': use 'plant.<name>' / 'controller.<name>'")
     return out
 
 
-def run_closed_loop(plant_fmu, controller_fmu, mode: int, t_end: float = 100.0, h: float = 1e-3,
-                    params: dict | None = None, progress=None, progress_every: float = 10.0,
+def run_closed_loop(plant_fmu: PathArg, controller_fmu: PathArg, mode: int, t_end: float = 100.0, h: float = 1e-3,
+                    params: Mapping[str, Value | dict[str, Value]] | None = None,
+                    progress: Callable[[float, float], object] | None = None, progress_every: float = 10.0,
                     scenario: bool = True, coupling: str = "gauss-seidel") -> Result:
     """Run the closed loop plant+controller with fmpy's FMU2Slave (FMI 2.0 FMUs) or FMU3Slave
     (FMI 3.0 FMUs, e.g. target/fmu/fmi3/*.fmu), chosen per FMU by its fmiVersion.
@@ -342,7 +345,8 @@ def run_closed_loop(plant_fmu, controller_fmu, mode: int, t_end: float = 100.0, 
 
 
 def _loop(plant: _Slave, ctrl: _Slave, n_steps: int, h: float, jacobi: bool,
-          progress, progress_every: float) -> tuple[np.ndarray, np.ndarray, float]:
+          progress: Callable[[float, float], object] | None,
+          progress_every: float) -> tuple[np.ndarray, np.ndarray, float]:
     """The stepping loop of the protocol over two initialized adapters; returns the recorded
     plant outputs (eta, eta_dot, eta_ddot, nu) and controller outputs (tau, e, s, eta_d) at
     t_0..t_N, and the loop's wall time."""
@@ -392,7 +396,7 @@ def _loop(plant: _Slave, ctrl: _Slave, n_steps: int, h: float, jacobi: bool,
 SETTLE_BAND = 0.02
 
 
-def late_rms(t, e, t_from=None):
+def late_rms(t: np.ndarray, e: np.ndarray, t_from: float | None = None) -> np.ndarray:
     """Per-axis RMS of e over t >= t_from (default: the second half of the horizon)."""
     t = np.asarray(t)
     if t_from is None:
@@ -401,7 +405,7 @@ def late_rms(t, e, t_from=None):
     return np.sqrt(np.mean(np.asarray(e)[m] ** 2, axis=0))
 
 
-def settling_time(t, e, band=SETTLE_BAND):
+def settling_time(t: np.ndarray, e: np.ndarray, band: float = SETTLE_BAND) -> np.ndarray:
     """Per axis: the time after which |e_i| stays below `band` (0 if always, inf if never)."""
     t = np.asarray(t)
     out = np.empty(e.shape[1])
@@ -416,7 +420,9 @@ def settling_time(t, e, band=SETTLE_BAND):
     return out
 
 
-def metrics(t, e, tau, t_end=None):
+def metrics(t: np.ndarray, e: np.ndarray, tau: np.ndarray, t_end: float | None = None) -> dict[str, np.ndarray]:
+    """Per-axis metrics of a run: late_rms (over t >= t_end / 2; default: late_rms's),
+    settling_time, max_abs_tau and total_variation (of tau)."""
     t_from = 0.5 * t_end if t_end is not None else None
     return {
         "late_rms": late_rms(t, e, t_from),

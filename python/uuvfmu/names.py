@@ -15,20 +15,27 @@ from __future__ import annotations
 from functools import lru_cache
 from pathlib import Path
 
-from fmpy import read_model_description
+from collections.abc import Sequence
 
-from . import N_AXES
+from fmpy import read_model_description
+from fmpy.model_description import ModelDescription, ModelVariable
+
+from . import N_AXES, PathArg
+
+# A parameter or start value as the hosts pass it.
+Scalar = float | int | bool | str
+
 
 @lru_cache(maxsize=None)
-def _md(fmu_path: str):
+def _md(fmu_path: str) -> ModelDescription:
     return read_model_description(fmu_path, validate=False)
 
 
-def model_description(fmu_path) -> object:
+def model_description(fmu_path: PathArg) -> ModelDescription:
     return _md(str(Path(fmu_path).resolve()))
 
 
-def variables(fmu_path) -> dict:
+def variables(fmu_path: PathArg) -> dict[str, ModelVariable]:
     return {v.name: v for v in model_description(fmu_path).modelVariables}
 
 
@@ -37,7 +44,7 @@ def element_name(base: str, i: int) -> str:
     return f"{base}[{i}]"
 
 
-def vector_names(fmu_path, base: str, n: int = N_AXES) -> list[str]:
+def vector_names(fmu_path: PathArg, base: str, n: int = N_AXES) -> list[str]:
     """FMI 2.0: the names of the n scalar elements of a vector variable, eta -> eta[1]..eta[5]."""
     vs = variables(fmu_path)
     names = [element_name(base, i + 1) for i in range(n)]
@@ -49,21 +56,21 @@ def vector_names(fmu_path, base: str, n: int = N_AXES) -> list[str]:
     return names
 
 
-def vector_vrs(fmu_path, base: str, n: int = N_AXES) -> list[int]:
+def vector_vrs(fmu_path: PathArg, base: str, n: int = N_AXES) -> list[int]:
     vs = variables(fmu_path)
     return [vs[nm].valueReference for nm in vector_names(fmu_path, base, n)]
 
 
-def fmi_version(fmu_path) -> str:
+def fmi_version(fmu_path: PathArg) -> str:
     """The model description's fmiVersion: "2.0" or "3.0"."""
     return model_description(fmu_path).fmiVersion
 
 
-def is_fmi3(fmu_path) -> bool:
+def is_fmi3(fmu_path: PathArg) -> bool:
     return fmi_version(fmu_path).startswith("3.")
 
 
-def array_variable(fmu_path, base: str, n: int = N_AXES):
+def array_variable(fmu_path: PathArg, base: str, n: int = N_AXES) -> ModelVariable:
     """The FMI 3.0 array variable `base` of n elements (one value reference for all of them)."""
     vs = variables(fmu_path)
     v = vs.get(base)
@@ -77,7 +84,7 @@ def array_variable(fmu_path, base: str, n: int = N_AXES):
     return v
 
 
-def group_vrs(fmu_path, bases, n: int = N_AXES) -> tuple[list[int], int]:
+def group_vrs(fmu_path: PathArg, bases: Sequence[str], n: int = N_AXES) -> tuple[list[int], int]:
     """Value references of the vectors `bases` (in that order) for ONE get/set call, and how
     many values that call moves: FMI 2.0 n scalar references per vector (count = their number),
     FMI 3.0 one array reference per vector (count = n per array: nValues counts elements)."""
@@ -88,18 +95,18 @@ def group_vrs(fmu_path, bases, n: int = N_AXES) -> tuple[list[int], int]:
     return vrs, len(vrs)
 
 
-def scalar_name(fmu_path, name: str) -> str:
+def scalar_name(fmu_path: PathArg, name: str) -> str:
     """`name`, checked: a variable of the FMU."""
     if name not in variables(fmu_path):
         raise KeyError(f"{Path(fmu_path).name}: no variable '{name}'")
     return name
 
 
-def variable(fmu_path, name: str):
+def variable(fmu_path: PathArg, name: str) -> ModelVariable:
     return variables(fmu_path)[scalar_name(fmu_path, name)]
 
 
-def causality_names(fmu_path, causality: str) -> list[str]:
+def causality_names(fmu_path: PathArg, causality: str) -> list[str]:
     return [v.name for v in model_description(fmu_path).modelVariables if v.causality == causality]
 
 
@@ -108,7 +115,7 @@ PLANT_TO_CONTROLLER = ("eta", "eta_dot", "eta_ddot")
 CONTROLLER_TO_PLANT = ("tau",)
 
 
-def wiring(plant_fmu, controller_fmu) -> list[tuple[str, str, str, str]]:
+def wiring(plant_fmu: PathArg, controller_fmu: PathArg) -> list[tuple[str, str, str, str]]:
     """(start_element, start_name, end_element, end_name) for every scalar connection.
 
     Order: plant->controller first, then controller->plant (the fmpy container propagates
@@ -129,7 +136,7 @@ INTEGER_TYPES = ("Integer", "Enumeration", "Int8", "UInt8", "Int16", "UInt16", "
                  "Int64", "UInt64")
 
 
-def coerce(var, value):
+def coerce(var: ModelVariable, value: Scalar) -> Scalar:
     """Python value of the FMI type of `var` (Real/Float64 -> float, Integer/Int32/Enumeration
     -> int, Boolean -> bool)."""
     if var.type in FLOAT_TYPES:

@@ -2,12 +2,18 @@
 from __future__ import annotations
 
 import csv
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from types import ModuleType
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from . import AXES, N_AXES
+from . import AXES, N_AXES, PathArg
+
+if TYPE_CHECKING:
+    from .master import Result
 
 CSV_BLOCKS = ("eta_d", "eta", "e", "tau", "s", "nu")
 UNITS = ("m", "m", "m", "rad", "rad")
@@ -18,7 +24,7 @@ def csv_header() -> list[str]:
     return ["t"] + [f"{b}_{i + 1}" for b in CSV_BLOCKS for i in range(N_AXES)]
 
 
-def write_csv(path, r) -> Path:
+def write_csv(path: PathArg, r: Result) -> Path:
     """Columns t, eta_d_i, eta_i, e_i, tau_i, s_i, nu_i (i = 1..5), as uuv::sim::SimResult::to_csv;
     full double precision."""
     path = Path(path)
@@ -27,7 +33,7 @@ def write_csv(path, r) -> Path:
     return path
 
 
-def read_csv(path) -> dict[str, np.ndarray]:
+def read_csv(path: PathArg) -> dict[str, np.ndarray]:
     """{'t': (N,), 'eta': (N, 5), ...} from a CSV with the columns of write_csv, in any order."""
     with open(path, newline="") as f:
         header = [h.strip() for h in next(csv.reader(f))]
@@ -41,14 +47,16 @@ def read_csv(path) -> dict[str, np.ndarray]:
     return out
 
 
-def align(t_ref, h, t_other, x_other):
+def align(t_ref: np.ndarray, h: float, t_other: np.ndarray,
+          x_other: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Pairs (index into the reference run, rows of x_other) for samples at equal t_k = k h."""
     k = np.rint(np.asarray(t_other) / h).astype(int)
     ok = (k >= 0) & (k < len(t_ref)) & (np.abs(np.asarray(t_other) - k * h) < 0.25 * h)
     return k[ok], np.asarray(x_other)[ok]
 
 
-def max_abs_diff(ref, h, t_other, eta_other):
+def max_abs_diff(ref: Result, h: float, t_other: np.ndarray,
+                 eta_other: np.ndarray) -> tuple[np.ndarray, int]:
     """Per-axis max |eta_other - eta_ref| over the common samples, and how many there were."""
     k, x = align(ref.t, h, t_other, eta_other)
     if len(k) == 0:
@@ -64,8 +72,8 @@ class RunDifference:
     """How two runs of the same scenario differ, per recorded signal (`COMPARED_BLOCKS`)."""
     samples: int
     same_time_grid: bool
-    bit_identical: dict       # block -> every sample has the same IEEE-754 bits (0.0 vs -0.0 counts)
-    max_abs_diff: dict        # block -> per-axis max |a - b| (N_AXES,)
+    bit_identical: dict[str, bool]        # block -> every sample has the same IEEE-754 bits (0.0 vs -0.0 counts)
+    max_abs_diff: dict[str, np.ndarray]   # block -> per-axis max |a - b| (N_AXES,)
 
     @property
     def all_bit_identical(self) -> bool:
@@ -81,7 +89,7 @@ def _same_bits(a: np.ndarray, b: np.ndarray) -> bool:
     return a.shape == b.shape and np.array_equal(a.view(np.uint64), b.view(np.uint64))
 
 
-def run_difference(a, b, blocks=COMPARED_BLOCKS) -> RunDifference:
+def run_difference(a: Result, b: Result, blocks: Sequence[str] = COMPARED_BLOCKS) -> RunDifference:
     """Compare two master Results (e.g. the FMI 3.0 run against the FMI 2.0 run) sample by
     sample; no alignment, no tolerance: both must have the same time grid t_k = k h."""
     if a.t.shape != b.t.shape:
@@ -94,7 +102,7 @@ def run_difference(a, b, blocks=COMPARED_BLOCKS) -> RunDifference:
     )
 
 
-def write_run_differences(path, rows) -> Path:
+def write_run_differences(path: PathArg, rows: Iterable[tuple[str, RunDifference]]) -> Path:
     """rows: [(controller, RunDifference)] -> CSV: controller, signal, samples, bit_identical,
     max_abs_diff (over the axes) and max_abs_diff_<axis>."""
     path = Path(path)
@@ -109,7 +117,7 @@ def write_run_differences(path, rows) -> Path:
     return path
 
 
-def write_metrics(path, rows) -> Path:
+def write_metrics(path: PathArg, rows: Iterable[tuple[str, Result]]) -> Path:
     """rows: [(controller, Result)] -> metrics.csv (controller, axis, late_rms, settling_time,
     max_abs_tau, total_variation)."""
     path = Path(path)
@@ -124,7 +132,8 @@ def write_metrics(path, rows) -> Path:
     return path
 
 
-def metrics_table(rows) -> str:
+def metrics_table(rows: Iterable[tuple[str, Result]]) -> str:
+    """The metrics of [(controller, Result)] as a text table, one line per controller and axis."""
     lines = [f"{'controller':<10} {'axis':<6} {'late RMS':>12} {'settling [s]':>12} {'max|tau|':>10} {'total var.':>11}"]
     for name, r in rows:
         m = r.metrics
@@ -136,14 +145,14 @@ def metrics_table(rows) -> str:
 
 # ------------------------------------------------------------------------------------------ figures
 
-def _plt():
+def _plt() -> ModuleType:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     return plt
 
 
-def fig_trajectory(path, r, title):
+def fig_trajectory(path: PathArg, r: Result, title: str) -> None:
     plt = _plt()
     fig, axs = plt.subplots(N_AXES, 1, figsize=(8, 11), sharex=True)
     labels = ("x", "y", "z", r"$\theta$", r"$\psi$")
@@ -160,7 +169,7 @@ def fig_trajectory(path, r, title):
     plt.close(fig)
 
 
-def fig_error(path, r, title):
+def fig_error(path: PathArg, r: Result, title: str) -> None:
     """Left: e_i(t) (linear); right: |e_i(t)| on a log axis, so that the convergence to a tiny
     neighbourhood (FTDSMC ~1e-5) is visible next to the PD's ~1e-2."""
     plt = _plt()
@@ -183,7 +192,7 @@ def fig_error(path, r, title):
     plt.close(fig)
 
 
-def fig_effort(path, runs):
+def fig_effort(path: PathArg, runs: Sequence[tuple[str, Result, str]]) -> None:
     """runs: [(name, Result, style)]; tau per DOF for every controller."""
     plt = _plt()
     fig, axs = plt.subplots(N_AXES, 1, figsize=(8, 11), sharex=True)

@@ -5,13 +5,20 @@ constants are not listed: they stay at the FMUs' own defaults, which are the sce
 """
 from __future__ import annotations
 
-from . import names
+from collections.abc import Mapping
+
+from . import PathArg, names
+
+# A parameter value: a scalar, or a vector (one value per element).
+Value = names.Scalar | list[names.Scalar]
+# {parameter name: value} of one FMU.
+Params = dict[str, Value]
 
 T_END = 100.0
 H = 1e-3
 
 # component -> {parameter: value}; vectors are expanded by `expand`.
-PAPER = {
+PAPER: dict[str, Params] = {
     "plant": {
         "disturbance_enabled": True,
         "disturbance_scale": 1.0,
@@ -26,14 +33,14 @@ PAPER = {
 }
 
 
-def expand(fmu_path, params: dict[str, object]) -> dict[str, object]:
+def expand(fmu_path: PathArg, params: Mapping[str, Value]) -> Params:
     """{'eta_0': [..5..], 'w': .01} -> {'eta_0[1]': 0.0, ..., 'w': 0.01}, typed by the FMU.
 
     FMI 3.0 FMUs keep a vector whole: {'eta_0': [0.0, ..., 0.0]} (one array variable).
     KeyError, naming the variable, for a name the FMU does not have."""
     vs = names.variables(fmu_path)
     fmi3 = names.is_fmi3(fmu_path)
-    out: dict[str, object] = {}
+    out: Params = {}
     for key, value in params.items():
         if isinstance(value, (list, tuple)):
             if fmi3:
@@ -47,9 +54,10 @@ def expand(fmu_path, params: dict[str, object]) -> dict[str, object]:
     return out
 
 
-def scenario_params(plant_fmu, controller_fmu, mode: int = 1, extra: dict | None = None) -> dict:
+def scenario_params(plant_fmu: PathArg, controller_fmu: PathArg, mode: int = 1,
+                    extra: Mapping[str, Mapping[str, Value]] | None = None) -> dict[str, Params]:
     """{'plant': {name: value}, 'controller': {name: value}} for the paper scenario with `mode`."""
-    p = {"plant": dict(PAPER["plant"]), "controller": dict(PAPER["controller"], mode=mode)}
+    p = {"plant": dict(PAPER["plant"]), "controller": {**PAPER["controller"], "mode": mode}}
     for comp, values in (extra or {}).items():
         p.setdefault(comp, {}).update(values)
     return {

@@ -35,10 +35,17 @@ libcosim (ssp_parser.cpp, ssp_loader.cpp)
 from __future__ import annotations
 
 import zipfile
+from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING, cast
 from xml.sax.saxutils import quoteattr
 
-from . import names, scenario
+from fmpy.model_description import ModelVariable
+
+from . import PathArg, names, scenario
+
+if TYPE_CHECKING:
+    from fmpy.ssp.ssd import ParameterSet
 
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
@@ -53,7 +60,7 @@ PLANT_OUTPUTS = ("eta", "eta_dot", "eta_ddot", "nu")
 CONTROLLER_OUTPUTS = ("tau", "e", "eta_d")
 
 
-def _ssv_value(var, value) -> str:
+def _ssv_value(var: ModelVariable, value: names.Scalar) -> str:
     t = "Integer" if var.type == "Enumeration" else var.type
     if t == "Real":
         lit = repr(float(value))
@@ -70,7 +77,8 @@ def _connector(name: str, kind: str, type_: str = "Real") -> str:
     return f'          <ssd:Connector name={quoteattr(name)} kind="{kind}"><ssc:{type_}/></ssd:Connector>'
 
 
-def _component(comp: str, fmu_path, source: str, outputs, inputs, params: dict, h: float) -> str:
+def _component(comp: str, fmu_path: PathArg, source: str, outputs: Iterable[str], inputs: Iterable[str],
+               params: Mapping[str, names.Scalar], h: float) -> str:
     vs = names.variables(fmu_path)
     lines = [f'      <ssd:Component name="{comp}" type="application/x-fmu-sharedlibrary" source="{source}">',
              "        <ssd:Connectors>"]
@@ -105,9 +113,11 @@ def _component(comp: str, fmu_path, source: str, outputs, inputs, params: dict, 
     return "\n".join(lines)
 
 
-def ssd_text(plant_fmu, controller_fmu, mode: int = 1, t_end: float = scenario.T_END,
+def ssd_text(plant_fmu: PathArg, controller_fmu: PathArg, mode: int = 1, t_end: float = scenario.T_END,
              h: float = scenario.H) -> str:
-    params = scenario.scenario_params(plant_fmu, controller_fmu, mode=mode)
+    # the SSP's FMUs are FMI 2.0 (wired by scalar element names): expand gave scalars only
+    params = cast("dict[str, dict[str, names.Scalar]]",
+                  scenario.scenario_params(plant_fmu, controller_fmu, mode=mode))
     wires = names.wiring(plant_fmu, controller_fmu)
     xmlns = " ".join(f'xmlns:{p}="{u}"' for p, u in NS.items())
     parts = [
@@ -142,8 +152,8 @@ def ssd_text(plant_fmu, controller_fmu, mode: int = 1, t_end: float = scenario.T
     return "\n".join(parts)
 
 
-def build_ssp(plant_fmu, controller_fmu, out_path, mode: int = 1, t_end: float = scenario.T_END,
-              h: float = scenario.H) -> Path:
+def build_ssp(plant_fmu: PathArg, controller_fmu: PathArg, out_path: PathArg, mode: int = 1,
+              t_end: float = scenario.T_END, h: float = scenario.H) -> Path:
     out_path = Path(out_path)
     out_path.parent.mkdir(parents=True, exist_ok=True)
     tmp = out_path.with_suffix(".ssp.tmp")
@@ -155,14 +165,15 @@ def build_ssp(plant_fmu, controller_fmu, out_path, mode: int = 1, t_end: float =
     return out_path
 
 
-def fmpy_parameter_set(ssp_path):
+def fmpy_parameter_set(ssp_path: PathArg) -> ParameterSet:
     """The SSD's own ParameterBindings as an fmpy ParameterSet with full names and typed values
     (fmpy's simulate_ssp does not apply bindings itself)."""
     from fmpy.ssp.ssd import ParameterSet, Parameter, read_ssd
 
     ssd = read_ssd(str(ssp_path))
-    conv = {"Real": float, "Integer": int, "Enumeration": int,
-            "Boolean": lambda v: str(v).strip().lower() in ("true", "1")}
+    conv: dict[str, Callable[[str], names.Scalar]] = {
+        "Real": float, "Integer": int, "Enumeration": int,
+        "Boolean": lambda v: str(v).strip().lower() in ("true", "1")}
     ps = ParameterSet(name="from_ssd", parameters=[])
     for comp in ssd.system.elements:
         for binding in getattr(comp, "parameterBindings", []):
