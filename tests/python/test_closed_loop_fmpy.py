@@ -8,7 +8,7 @@ writes <dir>/ftdsmc.csv and <dir>/pd.csv with a header line and the columns
   t, eta_d_i, eta_i, e_i, tau_i, s_i[, nu_i]   (i = 1..5, any order, full precision)
 one row per t_k = k h, k = 0..N (the last one read, not stepped from: uuv::sim::simulate),
 recording the values of protocol steps 1-2 at t_k, exactly
-as results/ftdsmc.csv from scripts/run_demo.py. Equality: |fmu - rust| <= 1e-9 (1 + |rust|)
+as results/ftdsmc.csv from `uuvfmu demo` (scripts/demo). Equality: |fmu - rust| <= 1e-9 (1 + |rust|)
 for every column, every row.
 """
 import shutil
