@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="uuv_plant" guid="{8fd579db-b1e4-5bbe-ad4a-44421fd0ec82}" description="5-DOF unmanned underwater vehicle (eqs. 1-2 of the FTDSMC paper; BlueROV2 Heavy defaults) under the paper's ocean disturbance, integrated with classical RK4" author="uuv-fmu" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="uuv_plant" guid="{8b20ed19-957b-575e-8469-bb0a1884e91f}" description="5-DOF unmanned underwater vehicle (eqs. 1-2 of the FTDSMC paper; BlueROV2 Heavy defaults) under the paper's ocean disturbance, integrated with classical RK4" author="uuv-fmu" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="uuv_plant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -274,6 +274,165 @@
     <ScalarVariable name="current[3]" valueReference="77" description="Constant ocean current, earth frame (NED), down: the damping and Coriolis terms act on the velocity relative to the water" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
+    <ScalarVariable name="current_gm_std[1]" valueReference="78" description="Stationary standard deviation (0 = none) of the first-order Gauss-Markov ocean current, north" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="0.0" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="current_gm_std[2]" valueReference="79" description="Stationary standard deviation (0 = none) of the first-order Gauss-Markov ocean current, east" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="0.0" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="current_gm_std[3]" valueReference="80" description="Stationary standard deviation (0 = none) of the first-order Gauss-Markov ocean current, down" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="0.0" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="current_gm_time_constant" valueReference="81" description="Time constant T of the Gauss-Markov current: its correlation is exp(-lag / T) (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="60.0" min="2.2250738585072014e-308"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_noise_std[1]" valueReference="82" description="Standard deviation of the white noise on eta_meas (per sample), surge/x" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.0" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_noise_std[2]" valueReference="83" description="Standard deviation of the white noise on eta_meas (per sample), sway/y" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.0" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_noise_std[3]" valueReference="84" description="Standard deviation of the white noise on eta_meas (per sample), heave/z" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.0" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_noise_std[4]" valueReference="85" description="Standard deviation of the white noise on eta_meas (per sample), pitch/theta" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="0.0" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_noise_std[5]" valueReference="86" description="Standard deviation of the white noise on eta_meas (per sample), yaw/psi" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="0.0" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_bias[1]" valueReference="87" description="Constant bias of eta_meas, surge/x" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_bias[2]" valueReference="88" description="Constant bias of eta_meas, sway/y" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_bias[3]" valueReference="89" description="Constant bias of eta_meas, heave/z" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_bias[4]" valueReference="90" description="Constant bias of eta_meas, pitch/theta" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_bias[5]" valueReference="91" description="Constant bias of eta_meas, yaw/psi" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_dot_noise_std[1]" valueReference="92" description="Standard deviation of the white noise on eta_dot_meas (per sample), surge/x" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="0.0" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_dot_noise_std[2]" valueReference="93" description="Standard deviation of the white noise on eta_dot_meas (per sample), sway/y" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="0.0" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_dot_noise_std[3]" valueReference="94" description="Standard deviation of the white noise on eta_dot_meas (per sample), heave/z" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="0.0" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_dot_noise_std[4]" valueReference="95" description="Standard deviation of the white noise on eta_dot_meas (per sample), pitch/theta" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" start="0.0" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_dot_noise_std[5]" valueReference="96" description="Standard deviation of the white noise on eta_dot_meas (per sample), yaw/psi" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" start="0.0" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_dot_bias[1]" valueReference="97" description="Constant bias of eta_dot_meas, surge/x" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_dot_bias[2]" valueReference="98" description="Constant bias of eta_dot_meas, sway/y" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_dot_bias[3]" valueReference="99" description="Constant bias of eta_dot_meas, heave/z" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_dot_bias[4]" valueReference="100" description="Constant bias of eta_dot_meas, pitch/theta" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_dot_bias[5]" valueReference="101" description="Constant bias of eta_dot_meas, yaw/psi" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_ddot_noise_std[1]" valueReference="102" description="Standard deviation of the white noise on eta_ddot_meas (per sample), surge/x" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" start="0.0" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_ddot_noise_std[2]" valueReference="103" description="Standard deviation of the white noise on eta_ddot_meas (per sample), sway/y" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" start="0.0" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_ddot_noise_std[3]" valueReference="104" description="Standard deviation of the white noise on eta_ddot_meas (per sample), heave/z" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" start="0.0" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_ddot_noise_std[4]" valueReference="105" description="Standard deviation of the white noise on eta_ddot_meas (per sample), pitch/theta" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s2" start="0.0" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_ddot_noise_std[5]" valueReference="106" description="Standard deviation of the white noise on eta_ddot_meas (per sample), yaw/psi" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s2" start="0.0" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_ddot_bias[1]" valueReference="107" description="Constant bias of eta_ddot_meas, surge/x" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_ddot_bias[2]" valueReference="108" description="Constant bias of eta_ddot_meas, sway/y" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_ddot_bias[3]" valueReference="109" description="Constant bias of eta_ddot_meas, heave/z" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_ddot_bias[4]" valueReference="110" description="Constant bias of eta_ddot_meas, pitch/theta" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s2" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_ddot_bias[5]" valueReference="111" description="Constant bias of eta_ddot_meas, yaw/psi" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s2" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_meas[1]" valueReference="112" description="Measured eta: eta + eta_bias + noise, surge/x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_meas[2]" valueReference="113" description="Measured eta: eta + eta_bias + noise, sway/y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_meas[3]" valueReference="114" description="Measured eta: eta + eta_bias + noise, heave/z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_meas[4]" valueReference="115" description="Measured eta: eta + eta_bias + noise, pitch/theta" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_meas[5]" valueReference="116" description="Measured eta: eta + eta_bias + noise, yaw/psi" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_dot_meas[1]" valueReference="117" description="Measured eta_dot: eta_dot + eta_dot_bias + noise, surge/x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_dot_meas[2]" valueReference="118" description="Measured eta_dot: eta_dot + eta_dot_bias + noise, sway/y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_dot_meas[3]" valueReference="119" description="Measured eta_dot: eta_dot + eta_dot_bias + noise, heave/z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_dot_meas[4]" valueReference="120" description="Measured eta_dot: eta_dot + eta_dot_bias + noise, pitch/theta" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_dot_meas[5]" valueReference="121" description="Measured eta_dot: eta_dot + eta_dot_bias + noise, yaw/psi" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_ddot_meas[1]" valueReference="122" description="Measured eta_ddot: eta_ddot + eta_ddot_bias + noise (direct feedthrough), surge/x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_ddot_meas[2]" valueReference="123" description="Measured eta_ddot: eta_ddot + eta_ddot_bias + noise (direct feedthrough), sway/y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_ddot_meas[3]" valueReference="124" description="Measured eta_ddot: eta_ddot + eta_ddot_bias + noise (direct feedthrough), heave/z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_ddot_meas[4]" valueReference="125" description="Measured eta_ddot: eta_ddot + eta_ddot_bias + noise (direct feedthrough), pitch/theta" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="eta_ddot_meas[5]" valueReference="126" description="Measured eta_ddot: eta_ddot + eta_ddot_bias + noise (direct feedthrough), yaw/psi" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="v_c[1]" valueReference="127" description="Ocean current being applied (current + Gauss-Markov), earth frame, north" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="v_c[2]" valueReference="128" description="Ocean current being applied (current + Gauss-Markov), earth frame, east" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="v_c[3]" valueReference="129" description="Ocean current being applied (current + Gauss-Markov), earth frame, down" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="seed" valueReference="0" description="Seed of the Gauss-Markov current and the measurement noise" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="0"/>
+    </ScalarVariable>
     <ScalarVariable name="max_step" valueReference="68" description="Largest internal RK4 step; a communication step uses ceil(h / max_step) equal sub-steps (at most 1e6 per step)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" start="0.001" min="1e-6"/>
     </ScalarVariable>
@@ -323,6 +482,24 @@
       <Unknown index="33" dependencies="" dependenciesKind=""/>
       <Unknown index="34" dependencies="" dependenciesKind=""/>
       <Unknown index="35" dependencies="" dependenciesKind=""/>
+      <Unknown index="107" dependencies="" dependenciesKind=""/>
+      <Unknown index="108" dependencies="" dependenciesKind=""/>
+      <Unknown index="109" dependencies="" dependenciesKind=""/>
+      <Unknown index="110" dependencies="" dependenciesKind=""/>
+      <Unknown index="111" dependencies="" dependenciesKind=""/>
+      <Unknown index="112" dependencies="" dependenciesKind=""/>
+      <Unknown index="113" dependencies="" dependenciesKind=""/>
+      <Unknown index="114" dependencies="" dependenciesKind=""/>
+      <Unknown index="115" dependencies="" dependenciesKind=""/>
+      <Unknown index="116" dependencies="" dependenciesKind=""/>
+      <Unknown index="117" dependencies="1 2 3 4 5 6 7 8 9 10" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="118" dependencies="1 2 3 4 5 6 7 8 9 10" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="119" dependencies="1 2 3 4 5 6 7 8 9 10" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="120" dependencies="1 2 3 4 5 6 7 8 9 10" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="121" dependencies="1 2 3 4 5 6 7 8 9 10" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="122" dependencies="" dependenciesKind=""/>
+      <Unknown index="123" dependencies="" dependenciesKind=""/>
+      <Unknown index="124" dependencies="" dependenciesKind=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="11"/>
@@ -350,6 +527,24 @@
       <Unknown index="33"/>
       <Unknown index="34"/>
       <Unknown index="35"/>
+      <Unknown index="107"/>
+      <Unknown index="108"/>
+      <Unknown index="109"/>
+      <Unknown index="110"/>
+      <Unknown index="111"/>
+      <Unknown index="112"/>
+      <Unknown index="113"/>
+      <Unknown index="114"/>
+      <Unknown index="115"/>
+      <Unknown index="116"/>
+      <Unknown index="117"/>
+      <Unknown index="118"/>
+      <Unknown index="119"/>
+      <Unknown index="120"/>
+      <Unknown index="121"/>
+      <Unknown index="122"/>
+      <Unknown index="123"/>
+      <Unknown index="124"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

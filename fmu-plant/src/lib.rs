@@ -5,8 +5,12 @@
 
 use std::sync::LazyLock;
 
-use fmu_core::{BooleanVar, Model, ModelDescription, Num, RealVar, StepCheck, StepError, Values};
+use fmu_core::{
+    BooleanVar, IntegerVar, Model, ModelDescription, Num, RealVar, StepCheck, StepError, Values,
+};
 use serde::{Deserialize, Serialize};
+use uuv::control::Measurement;
+use uuv::noise::{CURRENT_TIME_CONSTANT_DEFAULT, Noise, NoiseConfig};
 use uuv::plant::{NU_MAX_DEFAULT, Plant, PlantConfig, PlantState, Start};
 use uuv::scenario::Disturbance;
 use uuv::vehicle::{PITCH_MAX, VehicleParams};
@@ -63,9 +67,11 @@ static DESCRIPTION: LazyLock<ModelDescription> = LazyLock::new(|| {
         "Connect by equal names: this FMU's outputs `eta[1..5]`, `eta_dot[1..5]` and `eta_ddot[1..5]` to the inputs of the same names of `uuv_controller`, and its output `tau[1..5]` to this FMU's input `tau[1..5]`. Index 1..5 is surge/x, sway/y, heave/z, pitch/theta, yaw/psi.",
         "`eta_ddot` responds to the `tau` currently set (direct feedthrough, declared in ModelStructure). Step the controller first in a Gauss-Seidel master: at each communication point read `eta`, `eta_dot`, `eta_ddot` here, set them on the controller, read its `tau`, set it here, then step this FMU and the controller. A Jacobi (parallel) master such as OSP libcosim adds a one-step delay.",
         "`tau_ext[1..5]` is an extra body-frame force added to `tau` and the disturbance (0 by default).",
+        "To give the controller what a navigation system measures instead of the truth, connect `eta_meas`, `eta_dot_meas` and `eta_ddot_meas` to its `eta`, `eta_dot` and `eta_ddot` and set the noise parameters (`*_noise_std`, `*_bias`, `seed`). With them at 0 the measured outputs are the true ones, bit for bit.",
     ])
     .doc_section("What happens at a communication step", &[
         "`tau` and `tau_ext` are held over the step; the vehicle (eqs. 1-2 of the paper) is integrated with classical RK4 in ceil(h / max_step) equal sub-steps, the ocean disturbance (eq. 29) evaluated at the stage times. A step needing more than 1e6 sub-steps is refused with an error status (fmi2Error, fmi3Error) and changes nothing.",
+        "The ocean current `v_c` is `current` plus an optional first-order Gauss-Markov component (`current_gm_std`, `current_gm_time_constant`), held over each step and advanced at its end by the exact discretization; the measurement noise is drawn once per communication point. Both come from `seed` and are part of the FMU state: the same seed and the same steps give the same run, and a restored state continues with the same draws. The realization depends on the step sizes, its statistics do not.",
     ])
     .doc_section("Known limits", &[
         "- Pitch must stay within |theta| <= acos(1e-6) (89.99994 degrees): the Euler-angle kinematics is singular at 90 degrees. A step that reaches it is discarded (fmi2Discard, fmi3Discard with terminateSimulation) and the outputs stay at the last good step.",
@@ -104,6 +110,27 @@ static DESCRIPTION: LazyLock<ModelDescription> = LazyLock::new(|| {
             .unit("m/s")
             .start(0.0)
     })
+    .real_vector::<3>("current_gm_std", vr::CURRENT_GM_STD, |i, n: &str, v| {
+        RealVar::parameter(n, v, &format!("Stationary standard deviation (0 = none) of the first-order Gauss-Markov ocean current, {}", ["north", "east", "down"][i]))
+            .unit("m/s")
+            .start(0.0)
+            .min(0.0)
+    })
+    .real(RealVar::parameter("current_gm_time_constant", vr::CURRENT_GM_TIME_CONSTANT, "Time constant T of the Gauss-Markov current: its correlation is exp(-lag / T)").unit("s").start(CURRENT_TIME_CONSTANT_DEFAULT).positive())
+    .real_vector::<5>("eta_noise_std", vr::ETA_NOISE_STD, non_negative("Standard deviation of the white noise on eta_meas (per sample)", |i| axis_unit(i, "m", "rad"), [0.0; 5]))
+    .real_vector::<5>("eta_bias", vr::ETA_BIAS, param("Constant bias of eta_meas", |i| axis_unit(i, "m", "rad"), [0.0; 5]))
+    .real_vector::<5>("eta_dot_noise_std", vr::ETA_DOT_NOISE_STD, non_negative("Standard deviation of the white noise on eta_dot_meas (per sample)", |i| axis_unit(i, "m/s", "rad/s"), [0.0; 5]))
+    .real_vector::<5>("eta_dot_bias", vr::ETA_DOT_BIAS, param("Constant bias of eta_dot_meas", |i| axis_unit(i, "m/s", "rad/s"), [0.0; 5]))
+    .real_vector::<5>("eta_ddot_noise_std", vr::ETA_DDOT_NOISE_STD, non_negative("Standard deviation of the white noise on eta_ddot_meas (per sample)", |i| axis_unit(i, "m/s2", "rad/s2"), [0.0; 5]))
+    .real_vector::<5>("eta_ddot_bias", vr::ETA_DDOT_BIAS, param("Constant bias of eta_ddot_meas", |i| axis_unit(i, "m/s2", "rad/s2"), [0.0; 5]))
+    .real_vector::<5>("eta_meas", vr::ETA_MEAS, output("Measured eta: eta + eta_bias + noise", |i| axis_unit(i, "m", "rad"), &[]))
+    .real_vector::<5>("eta_dot_meas", vr::ETA_DOT_MEAS, output("Measured eta_dot: eta_dot + eta_dot_bias + noise", |i| axis_unit(i, "m/s", "rad/s"), &[]))
+    .real_vector::<5>("eta_ddot_meas", vr::ETA_DDOT_MEAS, output("Measured eta_ddot: eta_ddot + eta_ddot_bias + noise (direct feedthrough)", |i| axis_unit(i, "m/s2", "rad/s2"), &TAU_INPUTS))
+    .real_vector::<3>("v_c", vr::V_C, |i, n: &str, v| {
+        RealVar::output(n, v, &format!("Ocean current being applied (current + Gauss-Markov), earth frame, {}", ["north", "east", "down"][i]))
+            .unit("m/s")
+    })
+    .integer(IntegerVar::parameter("seed", vr::SEED, "Seed of the Gauss-Markov current and the measurement noise").start(0))
     .real(RealVar::parameter("max_step", vr::MAX_STEP, "Largest internal RK4 step; a communication step uses ceil(h / max_step) equal sub-steps (at most 1e6 per step)").unit("s").start(1e-3).min(1e-6))
     .real_vector::<5>("nu_max", vr::NU_MAX, |i, n: &str, v| {
         RealVar::parameter(n, v, &on_axis("Validity bound of the body-frame velocity: a step ending with |nu| above it is discarded", i))
@@ -131,6 +158,8 @@ pub struct PlantFmuState {
     /// The plant's start at the end of the last step: the outputs at that point and the next
     /// step begin with it (a pure function of time and state, so keeping it changes no bit).
     pub start: Option<Start>,
+    /// The Gauss-Markov current held over the next step and the measurement noise now.
+    pub noise: Noise,
 }
 
 /// The plant FMU.
@@ -163,6 +192,34 @@ impl UuvPlant {
         }
     }
 
+    fn noise_config(values: &Values) -> NoiseConfig {
+        let measurement = |eta, eta_dot, eta_ddot| Measurement {
+            eta: v5(values, eta),
+            eta_dot: v5(values, eta_dot),
+            eta_ddot: v5(values, eta_ddot),
+        };
+        NoiseConfig {
+            // every fmi2Integer is a seed of its own
+            seed: u64::from(values.integer(vr::SEED) as u32),
+            current_std: values.reals::<3>(vr::CURRENT_GM_STD),
+            current_time_constant: values.real(vr::CURRENT_GM_TIME_CONSTANT),
+            std: measurement(
+                vr::ETA_NOISE_STD,
+                vr::ETA_DOT_NOISE_STD,
+                vr::ETA_DDOT_NOISE_STD,
+            ),
+            bias: measurement(vr::ETA_BIAS, vr::ETA_DOT_BIAS, vr::ETA_DDOT_BIAS),
+        }
+    }
+
+    /// The current over the coming step: the constant one plus the Gauss-Markov one.
+    fn apply_current(state: &mut PlantFmuState, values: &Values) {
+        let (c, gm) = (values.reals::<3>(vr::CURRENT), state.noise.current());
+        state
+            .plant
+            .set_current([c[0] + gm[0], c[1] + gm[1], c[2] + gm[2]]);
+    }
+
     /// tau + tau_ext: every body-frame force except the disturbance, which the plant adds.
     fn applied_force(values: &Values) -> Vector5 {
         v5(values, vr::TAU) + v5(values, vr::TAU_EXT)
@@ -187,11 +244,15 @@ impl Model for UuvPlant {
         };
         uuv::vehicle::j_matrix(&x.eta).map_err(|e| format!("eta_0: {e}"))?;
         plant.check_speed(&x.nu).map_err(|e| format!("nu_0: {e}"))?;
-        Ok(PlantFmuState {
+        let noise = Noise::new(&Self::noise_config(values)).map_err(|e| e.to_string())?;
+        let mut state = PlantFmuState {
             plant,
             x,
             start: None,
-        })
+            noise,
+        };
+        Self::apply_current(&mut state, values);
+        Ok(state)
     }
 
     fn update_outputs(state: &PlantFmuState, values: &mut Values, time: f64) -> Result<(), String> {
@@ -207,6 +268,11 @@ impl Model for UuvPlant {
         set_v5(values, vr::ETA_DOT, &out.eta_dot);
         set_v5(values, vr::ETA_DDOT, &out.eta_ddot);
         set_v5(values, vr::TAU_D, &out.tau_d);
+        let m = state.noise.measure(out);
+        set_v5(values, vr::ETA_MEAS, &m.eta);
+        set_v5(values, vr::ETA_DOT_MEAS, &m.eta_dot);
+        set_v5(values, vr::ETA_DDOT_MEAS, &m.eta_ddot);
+        values.set_reals_from(vr::V_C, &state.plant.current());
         // eta_ddot alone depends on tau + tau_ext: an absurd force makes it unreadable and
         // leaves the other outputs readable (the layer refuses non-finite values on a get).
         if out.eta_ddot.iter().all(|x| x.is_finite()) {
@@ -242,6 +308,8 @@ impl Model for UuvPlant {
                 &Self::applied_force(values),
             )
             .map_err(|e| StepError::Discard(format!("step from t = {} s: {e}", Num(t))))?;
+        state.noise.advance(h);
+        Self::apply_current(state, values);
         Ok(())
     }
 }
@@ -289,5 +357,6 @@ mod tests {
     fn start_values_are_the_library_defaults() {
         let values = UuvPlant::description().start_values();
         assert_eq!(UuvPlant::config(&values), PlantConfig::default());
+        assert_eq!(UuvPlant::noise_config(&values), NoiseConfig::default());
     }
 }

@@ -32,15 +32,24 @@ fn set_real_do_step_get_real_do_not_allocate_after_the_first_step() {
         OK
     );
     assert_eq!(p.set_real(&[vr::DISTURBANCE_SCALE], &[0.5]), OK);
+    // With a current, its Gauss-Markov part and measurement noise: every path of a step.
+    assert_eq!(p.set_real(&vrs::<3>(vr::CURRENT), &[0.1, 0.0, 0.0]), OK);
+    assert_eq!(p.set_real(&vrs::<3>(vr::CURRENT_GM_STD), &[0.05; 3]), OK);
+    assert_eq!(p.set_real(&vrs::<5>(vr::ETA_NOISE_STD), &[0.01; 5]), OK);
+    assert_eq!(p.set_real(&vrs::<5>(vr::ETA_DDOT_BIAS), &[0.001; 5]), OK);
+    assert_eq!(p.set_integer(&[vr::SEED], &[42]), OK);
     assert_eq!(p.exit_initialization_mode(), OK);
 
     let tau_vrs = vrs::<5>(vr::TAU);
-    // eta, eta_dot, eta_ddot, nu, tau_d: every output (10..35).
+    // eta, eta_dot, eta_ddot, nu, tau_d (10..35) and the measured ones and v_c (112..130).
     let out_vrs = vrs::<25>(vr::ETA);
+    let meas_vrs = vrs::<18>(vr::ETA_MEAS);
     let mut out = [0.0; 25];
+    let mut meas = [0.0; 18];
     assert_eq!(p.set_real(&tau_vrs, &[0.0; 5]), OK);
     assert_eq!(p.do_step(0.0, H), OK);
     assert_eq!(p.get_real(&out_vrs, &mut out), OK);
+    assert_eq!(p.get_real(&meas_vrs, &mut meas), OK);
 
     let before = allocations();
     let mut worst = 0.0f64;
@@ -57,8 +66,13 @@ fn set_real_do_step_get_real_do_not_allocate_after_the_first_step() {
         assert_eq!(p.set_real(&tau_vrs, &tau), OK, "set tau at t = {t}");
         assert_eq!(p.do_step(t, H), OK, "step at t = {t}");
         assert_eq!(p.get_real(&out_vrs, &mut out), OK, "outputs at t = {t}");
+        assert_eq!(p.get_real(&meas_vrs, &mut meas), OK, "measured at t = {t}");
         worst = out.iter().fold(worst, |m, x| m.max(x.abs()));
     }
+    assert!(
+        meas[0] != out[0] && meas[15] != 0.1,
+        "noise and the Gauss-Markov current are on"
+    );
     let n = allocations() - before;
     eprintln!(
         "plant: {n} allocations in {} set/step/get cycles",

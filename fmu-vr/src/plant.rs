@@ -31,9 +31,24 @@ pub mod vr {
     pub const NU_MAX: u32 = 69;
     pub const DISTURBANCE_PHASE: u32 = 74;
     pub const CURRENT: u32 = 75;
+    pub const CURRENT_GM_STD: u32 = 78;
+    pub const CURRENT_GM_TIME_CONSTANT: u32 = 81;
+    pub const ETA_NOISE_STD: u32 = 82;
+    pub const ETA_BIAS: u32 = 87;
+    pub const ETA_DOT_NOISE_STD: u32 = 92;
+    pub const ETA_DOT_BIAS: u32 = 97;
+    pub const ETA_DDOT_NOISE_STD: u32 = 102;
+    pub const ETA_DDOT_BIAS: u32 = 107;
+    /// The measured eta, eta_dot, eta_ddot (112..127), consecutive like the true ones.
+    pub const ETA_MEAS: u32 = 112;
+    pub const ETA_DOT_MEAS: u32 = 117;
+    pub const ETA_DDOT_MEAS: u32 = 122;
+    pub const V_C: u32 = 127;
     /// Boolean value references.
     pub const DISTURBANCE_ENABLED: u32 = 0;
+    /// Integer value references.
+    pub const SEED: u32 = 0;
 }
 
 /// The number of Real value references (0 .. N_REALS): the first one that names no variable.
-pub const N_REALS: u32 = vr::CURRENT + 3;
+pub const N_REALS: u32 = vr::V_C + 3;

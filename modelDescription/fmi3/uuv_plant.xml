@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="uuv_plant" instantiationToken="{5255d2bc-69e9-5ef6-ab2f-0a8220e3466e}" description="5-DOF unmanned underwater vehicle (eqs. 1-2 of the FTDSMC paper; BlueROV2 Heavy defaults) under the paper's ocean disturbance, integrated with classical RK4" author="uuv-fmu" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi3-cs 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="uuv_plant" instantiationToken="{36dab2f1-f41d-5e5f-bb52-a1b97c6a2c2c}" description="5-DOF unmanned underwater vehicle (eqs. 1-2 of the FTDSMC paper; BlueROV2 Heavy defaults) under the paper's ocean disturbance, integrated with classical RK4" author="uuv-fmu" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi3-cs 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="uuv_plant" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -107,6 +107,41 @@
     <Float64 name="current" valueReference="1075" description="Constant ocean current, earth frame (NED); elements: north: the damping and Coriolis terms act on the velocity relative to the water, east: the damping and Coriolis terms act on the velocity relative to the water, down: the damping and Coriolis terms act on the velocity relative to the water" causality="parameter" variability="fixed" initial="exact" unit="m/s" start="0.0 0.0 0.0">
       <Dimension start="3"/>
     </Float64>
+    <Float64 name="current_gm_std" valueReference="1078" description="Stationary standard deviation (0 = none) of the first-order Gauss-Markov ocean current; elements: north, east, down" causality="parameter" variability="fixed" initial="exact" unit="m/s" min="0.0" start="0.0 0.0 0.0">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="current_gm_time_constant" valueReference="1081" description="Time constant T of the Gauss-Markov current: its correlation is exp(-lag / T) (&gt; 0)" causality="parameter" variability="fixed" initial="exact" unit="s" min="2.2250738585072014e-308" start="60.0"/>
+    <Float64 name="eta_noise_std" valueReference="1082" description="Standard deviation of the white noise on eta_meas (per sample); elements: surge/x, sway/y, heave/z, pitch/theta, yaw/psi; unit per element: m, m, m, rad, rad" causality="parameter" variability="fixed" initial="exact" min="0.0" start="0.0 0.0 0.0 0.0 0.0">
+      <Dimension start="5"/>
+    </Float64>
+    <Float64 name="eta_bias" valueReference="1087" description="Constant bias of eta_meas; elements: surge/x, sway/y, heave/z, pitch/theta, yaw/psi; unit per element: m, m, m, rad, rad" causality="parameter" variability="fixed" initial="exact" start="0.0 0.0 0.0 0.0 0.0">
+      <Dimension start="5"/>
+    </Float64>
+    <Float64 name="eta_dot_noise_std" valueReference="1092" description="Standard deviation of the white noise on eta_dot_meas (per sample); elements: surge/x, sway/y, heave/z, pitch/theta, yaw/psi; unit per element: m/s, m/s, m/s, rad/s, rad/s" causality="parameter" variability="fixed" initial="exact" min="0.0" start="0.0 0.0 0.0 0.0 0.0">
+      <Dimension start="5"/>
+    </Float64>
+    <Float64 name="eta_dot_bias" valueReference="1097" description="Constant bias of eta_dot_meas; elements: surge/x, sway/y, heave/z, pitch/theta, yaw/psi; unit per element: m/s, m/s, m/s, rad/s, rad/s" causality="parameter" variability="fixed" initial="exact" start="0.0 0.0 0.0 0.0 0.0">
+      <Dimension start="5"/>
+    </Float64>
+    <Float64 name="eta_ddot_noise_std" valueReference="1102" description="Standard deviation of the white noise on eta_ddot_meas (per sample); elements: surge/x, sway/y, heave/z, pitch/theta, yaw/psi; unit per element: m/s2, m/s2, m/s2, rad/s2, rad/s2" causality="parameter" variability="fixed" initial="exact" min="0.0" start="0.0 0.0 0.0 0.0 0.0">
+      <Dimension start="5"/>
+    </Float64>
+    <Float64 name="eta_ddot_bias" valueReference="1107" description="Constant bias of eta_ddot_meas; elements: surge/x, sway/y, heave/z, pitch/theta, yaw/psi; unit per element: m/s2, m/s2, m/s2, rad/s2, rad/s2" causality="parameter" variability="fixed" initial="exact" start="0.0 0.0 0.0 0.0 0.0">
+      <Dimension start="5"/>
+    </Float64>
+    <Float64 name="eta_meas" valueReference="1112" description="Measured eta: eta + eta_bias + noise; elements: surge/x, sway/y, heave/z, pitch/theta, yaw/psi; unit per element: m, m, m, rad, rad" causality="output" variability="continuous" initial="calculated">
+      <Dimension start="5"/>
+    </Float64>
+    <Float64 name="eta_dot_meas" valueReference="1117" description="Measured eta_dot: eta_dot + eta_dot_bias + noise; elements: surge/x, sway/y, heave/z, pitch/theta, yaw/psi; unit per element: m/s, m/s, m/s, rad/s, rad/s" causality="output" variability="continuous" initial="calculated">
+      <Dimension start="5"/>
+    </Float64>
+    <Float64 name="eta_ddot_meas" valueReference="1122" description="Measured eta_ddot: eta_ddot + eta_ddot_bias + noise (direct feedthrough); elements: surge/x, sway/y, heave/z, pitch/theta, yaw/psi; unit per element: m/s2, m/s2, m/s2, rad/s2, rad/s2" causality="output" variability="continuous" initial="calculated">
+      <Dimension start="5"/>
+    </Float64>
+    <Float64 name="v_c" valueReference="1127" description="Ocean current being applied (current + Gauss-Markov), earth frame; elements: north, east, down" causality="output" variability="continuous" initial="calculated" unit="m/s">
+      <Dimension start="3"/>
+    </Float64>
+    <Int32 name="seed" valueReference="2000" description="Seed of the Gauss-Markov current and the measurement noise" causality="parameter" variability="fixed" initial="exact" start="0"/>
     <Float64 name="max_step" valueReference="1068" description="Largest internal RK4 step; a communication step uses ceil(h / max_step) equal sub-steps (at most 1e6 per step)" causality="parameter" variability="fixed" initial="exact" unit="s" min="1e-6" start="0.001"/>
     <Float64 name="nu_max" valueReference="1069" description="Validity bound of the body-frame velocity: a step ending with |nu| above it is discarded; elements: surge/x (&gt; 0), sway/y (&gt; 0), heave/z (&gt; 0), pitch/theta (&gt; 0), yaw/psi (&gt; 0); unit per element: m/s, m/s, m/s, rad/s, rad/s" causality="parameter" variability="fixed" initial="exact" min="2.2250738585072014e-308" start="10.0 10.0 10.0 10.0 10.0">
       <Dimension start="5"/>
@@ -119,10 +154,18 @@
     <Output valueReference="1020" dependencies="1000 1005" dependenciesKind="dependent dependent"/>
     <Output valueReference="1025" dependencies="" dependenciesKind=""/>
     <Output valueReference="1030" dependencies="" dependenciesKind=""/>
+    <Output valueReference="1112" dependencies="" dependenciesKind=""/>
+    <Output valueReference="1117" dependencies="" dependenciesKind=""/>
+    <Output valueReference="1122" dependencies="1000 1005" dependenciesKind="dependent dependent"/>
+    <Output valueReference="1127" dependencies="" dependenciesKind=""/>
     <InitialUnknown valueReference="1010"/>
     <InitialUnknown valueReference="1015"/>
     <InitialUnknown valueReference="1020"/>
     <InitialUnknown valueReference="1025"/>
     <InitialUnknown valueReference="1030"/>
+    <InitialUnknown valueReference="1112"/>
+    <InitialUnknown valueReference="1117"/>
+    <InitialUnknown valueReference="1122"/>
+    <InitialUnknown valueReference="1127"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -14,6 +14,7 @@
 pub mod control;
 pub mod error;
 pub mod math;
+pub mod noise;
 pub mod plant;
 pub mod scenario;
 pub mod sim;

@@ -46,6 +46,18 @@ pub fn exp(x: f64) -> f64 {
     libm::exp(x)
 }
 
+/// e^x - 1, accurate near 0.
+#[inline]
+pub fn exp_m1(x: f64) -> f64 {
+    libm::expm1(x)
+}
+
+/// ln x (the Gaussian draws of `crate::noise`).
+#[inline]
+pub fn ln(x: f64) -> f64 {
+    libm::log(x)
+}
+
 /// tanh x.
 #[inline]
 pub fn tanh(x: f64) -> f64 {

@@ -43,6 +43,11 @@ impl Default for PlantConfig {
 /// max_step or a huge h is refused instead of hanging the host.
 pub const MAX_SUBSTEPS: u64 = 1_000_000;
 
+/// `Some(v)` unless `v` is zero: the paper's plant, bit for bit, forms no relative velocity.
+fn current_if_any(v: [f64; 3]) -> Option<[f64; 3]> {
+    v.iter().any(|x| *x != 0.0).then_some(v)
+}
+
 /// The plant's continuous state.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct PlantState {
@@ -91,8 +96,8 @@ pub struct Plant {
     pub disturbance: Disturbance,
     pub max_step: f64,
     pub nu_max: Vector5,
-    /// The constant earth-frame current [m/s]; None when it is zero (the paper's plant, bit
-    /// for bit: no relative velocity is formed).
+    /// The earth-frame current [m/s] being applied; None when it is zero (the paper's plant,
+    /// bit for bit: no relative velocity is formed).
     pub current: Option<[f64; 3]>,
 }
 
@@ -133,12 +138,20 @@ impl Plant {
             disturbance: config.disturbance,
             max_step: config.max_step,
             nu_max: config.nu_max,
-            current: config
-                .current
-                .iter()
-                .any(|x| *x != 0.0)
-                .then_some(config.current),
+            current: current_if_any(config.current),
         })
+    }
+
+    /// Sets the earth-frame current of the steps and outputs to come (a constant one plus a
+    /// Gauss-Markov one held over a step, `crate::noise`); zero is no current, as in
+    /// [`Plant::new`].
+    pub fn set_current(&mut self, current: [f64; 3]) {
+        self.current = current_if_any(current);
+    }
+
+    /// The earth-frame current [m/s] being applied.
+    pub fn current(&self) -> [f64; 3] {
+        self.current.unwrap_or([0.0; 3])
     }
 
     /// The number of RK4 sub-steps of a communication step h, ceil(h / max_step), or
