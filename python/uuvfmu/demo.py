@@ -6,14 +6,15 @@ ftdsmc.csv, pd.csv, fig3_ftdsmc_trajectory.png, fig4_ftdsmc_error.png, fig5_pd_t
 fig6_pd_error.png, control_effort.png, metrics.csv, comparison.csv (every host against the
 FMI 2.0 fmpy run of its controller: max |d eta| per axis) and fmi3_vs_fmi2.csv (per controller and signal: bit
 identical or not, max |difference|); and both controllers with the thruster FMU between them and
-the plant: thrusters_ftdsmc.csv / .png, thrusters_pd.csv / .png (commanded vs achieved force,
-thrusts, power) and thrusters_metrics.csv."""
+the plant, calm, in a 0.2 m/s current and with measurement noise: thrusters_ftdsmc.csv / .png,
+thrusters_pd.csv / .png (commanded vs achieved force, thrusts, power), noise_error.png and
+thrusters_metrics.csv."""
 from __future__ import annotations
 
 import argparse
 import csv
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -21,6 +22,7 @@ import numpy as np
 from . import AXES, compare, container, fmus, results, ssp
 from .master import Result, run_closed_loop
 from .results import RunDifference
+from .scenario import NAVIGATION_NOISE, Value
 
 # A row of comparison.csv: (host, max |d eta| per axis, samples, wall time [s], status).
 ComparisonRow = tuple[str, np.ndarray | list[float], int, float, str]
@@ -54,27 +56,64 @@ def run_fmi3(name: str, mode: int, ref: Result, t_end: float, h: float,
     return (label, d.max_abs_diff["eta"], d.samples, wall, "ok"), d
 
 
-def run_thrusters(out: Path, t_end: float, h: float, every: float) -> None:
-    """Both controllers with the thruster FMU between them and the plant (controller ->
-    uuv_thrusters -> plant, its defaults: BlueROV2 Heavy, T200 limits, 50 ms lag): the
-    commanded vs achieved force, the thrusts and the power (figures), the metrics
-    (thrusters_metrics.csv)."""
-    rows = []
+# The environments of the runs with thrusters: (name, plant parameters, measured). With
+# measurement noise the controller gets the plant's *_meas outputs, and the metrics are those
+# of the vehicle's true error.
+ENVIRONMENTS: tuple[tuple[str, dict[str, Value], bool], ...] = (
+    ("calm", {}, False),
+    ("current 0.2 m/s north", {"current": [0.2, 0.0, 0.0]}, False),
+    ("measurement noise", {**NAVIGATION_NOISE, "seed": 1}, True),
+)
+
+
+def run_thrusters(out: Path, t_end: float, h: float, every: float, calm: Mapping[str, Result]) -> None:
+    """Both controllers, without and with the thruster FMU between them and the plant
+    (controller -> uuv_thrusters -> plant, its defaults: BlueROV2 Heavy, T200 limits, 50 ms
+    lag), in each of ENVIRONMENTS, plus FTDSMC with thrusters without lag: the metrics
+    (thrusters_metrics.csv), the commanded vs achieved force, the thrusts and the power of the
+    calm runs (thrusters_<controller>.png), the true errors under noise (noise_error.png).
+    `calm`: the runs without thrusters already made, by controller name."""
+    rows: list[results.EnvironmentRow] = []
+    noisy: list[tuple[str, Result]] = []
     for name, mode in (("ftdsmc", 1), ("pd", 2)):
-        print(f"{name.upper()} (mode {mode}) with the thrusters, through fmpy (FMI 2.0)", flush=True)
-        r = run_closed_loop(fmus.plant(), fmus.controller(), mode, t_end=t_end, h=h,
-                            progress=progress(f"{name} thrusters"), progress_every=every,
-                            thrusters_fmu=fmus.thrusters())
-        results.write_csv(out / f"thrusters_{name}.csv", r)
-        results.fig_thrusters(out / f"thrusters_{name}.png", r,
-                              f"{name.upper()} with the BlueROV2 Heavy thrusters: commanded vs achieved "
-                              f"force, thrusts, power")
-        rows.append((name.upper(), r))
+        label = name.upper()
+        variants: list[tuple[str, dict[str, Value], bool, bool, dict[str, Value]]] = [
+            (env, params, measured, thrusters, {})
+            for env, params, measured in ENVIRONMENTS for thrusters in (False, True)]
+        if mode == 1:
+            variants.insert(2, ("calm", {}, False, True, {"tau_lag": 0.0}))
+        for env, params, measured, thrusters, thruster_params in variants:
+            note = ", ".join(f"{k} = {v:g}" for k, v in thruster_params.items())
+            if env == "calm" and not thrusters:
+                r = calm[name]
+            else:
+                what = f"{label} (mode {mode}), {env}, " + (f"with the thrusters {note}".strip()
+                                                           if thrusters else "no thrusters")
+                print(f"{what}, through fmpy (FMI 2.0)", flush=True)
+                r = run_closed_loop(fmus.plant(), fmus.controller(), mode, t_end=t_end, h=h,
+                                    params={"plant": params}, measured=measured,
+                                    progress=progress(f"{name} {env}"), progress_every=every,
+                                    thrusters_fmu=fmus.thrusters() if thrusters else None,
+                                    thruster_params=thruster_params)
+            rows.append((label, env, thrusters, note, r))
+            if env == "calm" and thrusters and not thruster_params:
+                results.write_csv(out / f"thrusters_{name}.csv", r)
+                results.fig_thrusters(out / f"thrusters_{name}.png", r,
+                                      f"{label} with the BlueROV2 Heavy thrusters: commanded vs achieved "
+                                      f"force, thrusts, power")
+            if measured and not thrusters:
+                noisy.append((label, r))
     results.write_thruster_metrics(out / "thrusters_metrics.csv", rows)
-    for label, r in rows:
+    results.fig_errors(out / "noise_error.png",
+                       [(f"{label}, true error", r.t, r.e_true, style)
+                        for (label, r), style in zip(noisy, ("b-", "r-"))],
+                       "With measurement noise (docs/MODEL.md): the vehicle's true tracking error")
+    for label, env, thrusters, note, r in rows:
         m = results.thruster_metrics(r)
-        print(f"  {label:<6} with thrusters: worst late RMS {m['worst_late_rms']:.3e}, max |thrust| "
-              f"{m['max_abs_thrust']:.1f} N, energy {m['energy']:.0f} J, min alpha {m['min_alpha']:.3f}")
+        extra = (f", max |thrust| {m['max_abs_thrust']:.1f} N, energy {m['energy']:.0f} J, "
+                 f"min alpha {m['min_alpha']:.3f}") if thrusters else ""
+        print(f"  {label:<6} {env:<22} {'thrusters ' + note if thrusters else 'no thrusters':<22} "
+              f"worst late RMS {m['worst_late_rms']:.3e}{extra}")
     print()
 
 
@@ -126,7 +165,7 @@ def run(a: argparse.Namespace) -> int:
     print()
 
     if not a.skip_thrusters:
-        run_thrusters(out, t_end, h, every)
+        run_thrusters(out, t_end, h, every, runs)
 
     if fmi3_rows:
         results.write_run_differences(out / "fmi3_vs_fmi2.csv", fmi3_rows)

@@ -60,6 +60,8 @@ _EXTRACTED: dict[str, str] = {}
 
 # the vectors moved by the loop's calls, in buffer order
 PLANT_OUTPUTS = ("eta", "eta_dot", "eta_ddot", "nu")      # first 3 = the controller's inputs
+# measured=True: the controller gets what the navigation system measures; eta, eta_dot recorded
+PLANT_OUTPUTS_MEASURED = ("eta_meas", "eta_dot_meas", "eta_ddot_meas", "nu", "eta", "eta_dot")
 CONTROLLER_INPUTS = ("eta", "eta_dot", "eta_ddot")
 CONTROLLER_OUTPUTS = ("tau", "e", "s", "eta_d")           # first = the plant's input
 PLANT_INPUTS = ("tau",)
@@ -330,6 +332,10 @@ class Result:
     thrust: np.ndarray = field(default_factory=lambda: np.empty((0, 8)))
     power: np.ndarray = field(default_factory=lambda: np.empty(0))
     alpha: np.ndarray = field(default_factory=lambda: np.empty(0))
+    # with measured=True (empty without): what the controller got instead of eta; e is then
+    # the controller's error of the measured eta, e_true = eta - eta_d that of the vehicle
+    eta_meas: np.ndarray = field(default_factory=lambda: np.empty((0, N_AXES)))
+    e_true: np.ndarray = field(default_factory=lambda: np.empty((0, N_AXES)))
 
 
 def _split_params(params: Mapping[str, Value | dict[str, Value]] | None) -> dict[str, Params]:
@@ -351,7 +357,8 @@ def run_closed_loop(plant_fmu: PathArg, controller_fmu: PathArg, mode: int, t_en
                     progress: Callable[[float, float], object] | None = None, progress_every: float = 10.0,
                     scenario: bool = True, coupling: str = "gauss-seidel",
                     thrusters_fmu: PathArg | None = None,
-                    thruster_params: Mapping[str, Value] | None = None) -> Result:
+                    thruster_params: Mapping[str, Value] | None = None,
+                    measured: bool = False) -> Result:
     """Run the closed loop plant+controller with fmpy's FMU2Slave (FMI 2.0 FMUs) or FMU3Slave
     (FMI 3.0 FMUs, e.g. target/fmu/fmi3/*.fmu), chosen per FMU by its fmiVersion.
 
@@ -363,6 +370,11 @@ def run_closed_loop(plant_fmu: PathArg, controller_fmu: PathArg, mode: int, t_en
     diagnostic that reproduces libcosim's / fmpy.ssp's exchange: the plant gets the tau the
     controller computed from the plant outputs of t_{k-1} (controller outputs read before its
     inputs are updated to t_k).
+    thrusters_fmu: put the thruster FMU between them (controller tau -> thrusters tau_cmd,
+    thrusters tau -> plant tau), with `thruster_params`.
+    measured: give the controller the plant's eta_meas, eta_dot_meas, eta_ddot_meas (its
+    measurement noise and bias, docs/MODEL.md) instead of the true eta, eta_dot, eta_ddot; the
+    metrics are then those of the vehicle's true error e_true.
     """
     if coupling not in ("gauss-seidel", "jacobi"):
         raise ValueError(coupling)
@@ -396,7 +408,8 @@ def run_closed_loop(plant_fmu: PathArg, controller_fmu: PathArg, mode: int, t_en
         if thr is not None:
             thr.initialize(t_end, sc.expand(thr.fmu, dict(thruster_params or {})))
         rec_p, rec_c, rec_t, wall = _loop(plant, ctrl, n_steps, h, coupling == "jacobi", progress,
-                                          progress_every, thr)
+                                          progress_every, thr,
+                                          PLANT_OUTPUTS_MEASURED if measured else PLANT_OUTPUTS)
         for sl in slaves:
             sl.terminate()
     finally:
@@ -407,35 +420,51 @@ def run_closed_loop(plant_fmu: PathArg, controller_fmu: PathArg, mode: int, t_en
                 pass
 
     versions = {plant.fmi_version, ctrl.fmi_version}
+    eta_at = 4 * n if measured else 0      # the true eta, eta_dot in the recorded block
     r = Result(mode=mode, h=h, t=t,
-               eta=rec_p[:, 0:n], eta_dot=rec_p[:, n:2 * n], nu=rec_p[:, 3 * n:4 * n],
+               eta=rec_p[:, eta_at:eta_at + n], eta_dot=rec_p[:, eta_at + n:eta_at + 2 * n],
+               nu=rec_p[:, 3 * n:4 * n],
                tau=rec_c[:, 0:n], e=rec_c[:, n:2 * n], s=rec_c[:, 2 * n:3 * n], eta_d=rec_c[:, 3 * n:4 * n],
                wall_time=wall,
                fmi_version=plant.fmi_version if len(versions) == 1 else f"{plant.fmi_version}/{ctrl.fmi_version}")
     if rec_t is not None:
         r.tau_applied, r.thrust = rec_t[:, 0:n], rec_t[:, n:n + 8]
         r.power, r.alpha = rec_t[:, n + 8], rec_t[:, n + 9]
-    r.metrics = metrics(r.t, r.e, r.tau, t_end=t_end)
+    if measured:
+        r.eta_meas = rec_p[:, 0:n]
+        r.e_true = tracking_error(r.eta, r.eta_d)
+    r.metrics = metrics(r.t, r.e_true if measured else r.e, r.tau, t_end=t_end)
     return r
+
+
+def tracking_error(eta: np.ndarray, eta_d: np.ndarray) -> np.ndarray:
+    """e1 = eta - eta_d with pitch and yaw wrapped into (-pi, pi], as the controllers form it
+    (uuv::control::tracking_error)."""
+    e = np.asarray(eta, dtype=float) - np.asarray(eta_d, dtype=float)
+    a = e[:, 3:5]
+    e[:, 3:5] = np.where((a > -math.pi) & (a <= math.pi), a, math.pi - np.mod(math.pi - a, 2 * math.pi))
+    return e
 
 
 def _loop(plant: _Slave, ctrl: _Slave, n_steps: int, h: float, jacobi: bool,
           progress: Callable[[float, float], object] | None,
           progress_every: float,
-          thr: _Slave | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, float]:
+          thr: _Slave | None = None,
+          plant_outputs: Sequence[str] = PLANT_OUTPUTS) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, float]:
     """The stepping loop of the protocol over two initialized adapters (three with the
-    thrusters); returns the recorded plant outputs (eta, eta_dot, eta_ddot, nu), controller
+    thrusters); returns the recorded plant outputs (`plant_outputs`: the first three go to
+    the controller's eta, eta_dot, eta_ddot; default eta, eta_dot, eta_ddot, nu), controller
     outputs (tau, e, s, eta_d) and thruster outputs (tau, thrust, power, alpha, roll_moment;
     None without) at t_0..t_N, and the loop's wall time."""
     n = N_AXES
-    p_buf = (fmi2Real * (len(PLANT_OUTPUTS) * n))()       # fmi2Real = fmi3Float64 = c_double
+    p_buf = (fmi2Real * (len(plant_outputs) * n))()       # fmi2Real = fmi3Float64 = c_double
     c_buf = (fmi2Real * (len(CONTROLLER_OUTPUTS) * n))()
     p_arr = np.ctypeslib.as_array(p_buf)
     c_arr = np.ctypeslib.as_array(c_buf)
     rec_p = np.empty((n_steps + 1, len(p_arr)))
     rec_c = np.empty((n_steps + 1, len(c_arr)))
 
-    p_get = plant.getter(PLANT_OUTPUTS, p_buf)            # plant outputs -> p_buf
+    p_get = plant.getter(plant_outputs, p_buf)            # plant outputs -> p_buf
     c_set = ctrl.setter(CONTROLLER_INPUTS, p_buf)         # p_buf[0:15] -> controller inputs
     c_get = ctrl.getter(CONTROLLER_OUTPUTS, c_buf)        # controller outputs -> c_buf
     p_step, c_step = plant.stepper(h), ctrl.stepper(h)

@@ -212,29 +212,79 @@ def fig_effort(path: PathArg, runs: Sequence[tuple[str, Result, str]]) -> None:
 # ------------------------------------------------------------------ with the thruster FMU
 
 def thruster_metrics(r: Result) -> dict[str, float]:
-    """A run with the thruster FMU: the worst-axis late RMS and settling time, the largest
-    |thrust| [N], the electrical energy [J] (the power held over each step, as the thrusts
-    are) and the smallest alpha (1: every command produced in full)."""
+    """A run's worst-axis late RMS and settling time (of the true error with measurement noise)
+    and, with the thruster FMU (NaN without), the largest |thrust| [N], the electrical energy
+    [J] (the power held over each step, as the thrusts are) and the smallest alpha (1: every
+    command produced in full)."""
+    with_thrusters = len(r.thrust) > 0
+    nan = float("nan")
     return {
         "worst_late_rms": float(np.max(r.metrics["late_rms"])),
         "worst_settling_time": float(np.max(r.metrics["settling_time"])),
-        "max_abs_thrust": float(np.max(np.abs(r.thrust))),
-        "energy": float(np.sum(r.power[:-1]) * r.h),
-        "min_alpha": float(np.min(r.alpha)),
+        "max_abs_thrust": float(np.max(np.abs(r.thrust))) if with_thrusters else nan,
+        "energy": float(np.sum(r.power[:-1]) * r.h) if with_thrusters else nan,
+        "min_alpha": float(np.min(r.alpha)) if with_thrusters else nan,
     }
 
 
-def write_thruster_metrics(path: PathArg, rows: Iterable[tuple[str, Result]]) -> Path:
-    """rows: [(label, Result with thrusters)] -> CSV (label, then thruster_metrics)."""
+# A row of thrusters_metrics.csv: (controller, environment, with thrusters, note, Result).
+EnvironmentRow = tuple[str, str, bool, str, "Result"]
+THRUSTER_METRICS_HEADER = ["controller", "environment", "thrusters", "note", "worst_late_rms",
+                           "worst_settling_time", "max_abs_thrust", "energy", "min_alpha"]
+
+
+def write_thruster_metrics(path: PathArg, rows: Iterable[EnvironmentRow]) -> Path:
+    """rows: [(controller, environment, thrusters, note, Result)] -> CSV (those columns, then
+    thruster_metrics; empty where a run has no thrusters)."""
     path = Path(path)
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["run", "worst_late_rms", "worst_settling_time", "max_abs_thrust", "energy", "min_alpha"])
-        for name, r in rows:
+        w.writerow(THRUSTER_METRICS_HEADER)
+        for controller, environment, thrusters, note, r in rows:
             m = thruster_metrics(r)
-            w.writerow([name, f"{m['worst_late_rms']:.6e}", f"{m['worst_settling_time']:.4f}",
-                        f"{m['max_abs_thrust']:.6g}", f"{m['energy']:.6g}", f"{m['min_alpha']:.6g}"])
+            cell = (lambda x, fmt: "" if np.isnan(x) else format(x, fmt))
+            w.writerow([controller, environment, "yes" if thrusters else "no", note,
+                        f"{m['worst_late_rms']:.6e}", f"{m['worst_settling_time']:.4f}",
+                        cell(m["max_abs_thrust"], ".6g"), cell(m["energy"], ".6g"),
+                        cell(m["min_alpha"], ".6g")])
     return path
+
+
+def thruster_metrics_markdown(path: PathArg) -> str:
+    """The README's table of the runs with thrusters, currents and noise, from
+    thrusters_metrics.csv."""
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    lines = ["| controller | environment | thrusters | worst-axis late RMS | settling [s] "
+             "| max \\|thrust\\| [N] | energy [J] | min alpha |",
+             "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        settling = float(r["worst_settling_time"])
+        thrusters = r["thrusters"] + (f" ({r['note']})" if r["note"] else "")
+        extra = [f"{float(r['max_abs_thrust']):.1f}", f"{float(r['energy']):,.0f}",
+                 f"{float(r['min_alpha']):.2g}"] if r["max_abs_thrust"] else ["-", "-", "-"]
+        lines.append("| " + " | ".join([r["controller"], r["environment"], thrusters,
+                                         f"{float(r['worst_late_rms']):.2e}",
+                                         "never" if np.isinf(settling) else f"{settling:.2f}", *extra]) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def fig_errors(path: PathArg, runs: Sequence[tuple[str, np.ndarray, np.ndarray, str]], title: str) -> None:
+    """runs: [(label, t, e, style)]; |e_i(t)| per DOF on a log axis, every run on each."""
+    plt = _plt()
+    fig, axs = plt.subplots(N_AXES, 1, figsize=(11, 11), sharex=True)
+    labels = ("$e_x$", "$e_y$", "$e_z$", r"$e_\theta$", r"$e_\psi$")
+    for i in range(N_AXES):
+        for label, t, e, style in runs:
+            axs[i].semilogy(t, np.maximum(np.abs(e[:, i]), 1e-12), style, lw=0.7, label=label)
+        axs[i].set_ylabel(f"|{labels[i]}| [{UNITS[i]}]")
+        axs[i].grid(alpha=0.3, which="both")
+    axs[0].legend(loc="upper right", fontsize=8)
+    axs[-1].set_xlabel("t [s]")
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def fig_thrusters(path: PathArg, r: Result, title: str) -> None:

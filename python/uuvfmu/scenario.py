@@ -32,6 +32,18 @@ PAPER: dict[str, Params] = {
     },
 }
 
+# The measurement noise of the demo's and the campaign's noisy runs (docs/MODEL.md,
+# "Measurement noise"): per-sample standard deviations of the plant's eta_meas, eta_dot_meas and
+# eta_ddot_meas, of the order of a DVL-aided inertial navigation system with a pressure depth
+# sensor (our choice, not a sensor's data sheet). eta: x, y 2 cm, depth 2 mm, pitch 0.002 rad,
+# yaw 0.005 rad; eta_dot: 1 cm/s, 5 mm/s in depth, 0.002 rad/s; eta_ddot (used by the FTDSMC only
+# with rho2_source = 2): 0.05 m/s2, 0.01 rad/s2.
+NAVIGATION_NOISE: Params = {
+    "eta_noise_std": [0.02, 0.02, 0.002, 0.002, 0.005],
+    "eta_dot_noise_std": [0.01, 0.01, 0.005, 0.002, 0.002],
+    "eta_ddot_noise_std": [0.05, 0.05, 0.05, 0.01, 0.01],
+}
+
 
 def expand(fmu_path: PathArg, params: Mapping[str, Value]) -> Params:
     """{'eta_0': [..5..], 'w': .01} -> {'eta_0[1]': 0.0, ..., 'w': 0.01}, typed by the FMU.

@@ -9,7 +9,8 @@ from conftest import REPO, timed
 
 FILES = ["ftdsmc.csv", "pd.csv", "fig3_ftdsmc_trajectory.png", "fig4_ftdsmc_error.png",
          "fig5_pd_trajectory.png", "fig6_pd_error.png", "control_effort.png", "metrics.csv",
-         "comparison.csv", "fmi3_vs_fmi2.csv"]
+         "comparison.csv", "fmi3_vs_fmi2.csv", "thrusters_ftdsmc.csv", "thrusters_ftdsmc.png",
+         "thrusters_pd.csv", "thrusters_pd.png", "noise_error.png", "thrusters_metrics.csv"]
 
 
 def test_demo_short(tmp_path, plant_fmu, controller_fmu):
@@ -30,6 +31,16 @@ def test_demo_short(tmp_path, plant_fmu, controller_fmu):
     comp = (out / "comparison.csv").read_text().splitlines()
     assert len(comp) == 6, comp       # header + FMI 3.0 FTDSMC, PD + libcosim + fmpy.ssp + container
     assert "bit for bit equal" in p.stdout and "DIFFERENT" not in p.stdout, p.stdout[-3000:]
+    with open(out / "thrusters_metrics.csv", newline="") as fh:
+        env = list(csv.DictReader(fh))
+    # both controllers x 3 environments x without / with thrusters, and FTDSMC without lag
+    assert len(env) == 13, env
+    assert {(r["controller"], r["environment"], r["thrusters"]) for r in env} == {
+        (c, e, t) for c in ("FTDSMC", "PD") for e in ("calm", "current 0.2 m/s north", "measurement noise")
+        for t in ("no", "yes")}
+    for r in env:
+        assert float(r["worst_late_rms"]) > 0.0, r
+        assert (r["max_abs_thrust"] != "") == (r["thrusters"] == "yes"), r
     with open(out / "fmi3_vs_fmi2.csv", newline="") as fh:
         rows = list(csv.DictReader(fh))
     assert {r["controller"] for r in rows} == {"FTDSMC", "PD"}

@@ -72,3 +72,15 @@ def test_snippet_prints_the_error_at_100_s(plant_fmu, controller_fmu, ftdsmc_run
     assert np.max(np.abs(stale - expected)) > 1e-7
 
     assert list(tmp.iterdir()) == [], f"left behind: {list(tmp.iterdir())}"
+
+
+def test_thrusters_metrics_table_is_the_committed_csv():
+    """README's table of the runs with thrusters, a current and noise is
+    docs/figures/thrusters_metrics.csv (the demo's file) formatted, not typed by hand."""
+    from uuvfmu import results
+
+    text = README.read_text()
+    begin, end = "<!-- BEGIN thrusters metrics -->\n", "<!-- END thrusters metrics -->"
+    assert text.count(begin) == 1 and text.count(end) == 1
+    table = text.split(begin, 1)[1].split(end, 1)[0]
+    assert table == results.thruster_metrics_markdown(REPO / "docs/figures/thrusters_metrics.csv")
