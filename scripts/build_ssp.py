@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
 """Write target/fmu/closed_loop.ssp (SSP 1.0: SystemStructure.ssd + resources/uuv_plant.fmu +
-resources/uuv_controller.fmu) for the paper scenario; runs in fmpy.ssp and libcosim.
-See python/uuvfmu/ssp.py for what each importer accepts."""
+resources/uuv_controller.fmu) for the paper scenario, or with --thrusters
+target/fmu/closed_loop_thrusters.ssp (+ resources/uuv_thrusters.fmu: controller tau ->
+thrusters tau_cmd, thrusters tau -> plant tau); both run in fmpy.ssp and libcosim.
+See python/uuvfmu/ssp.py for what each importer accepts, python/uuvfmu/wiring.py for the
+connections."""
 import argparse
 from pathlib import Path
 
@@ -13,10 +16,19 @@ def main(argv=None):
     ap.add_argument("--mode", type=int, default=1, help="controller mode: 1 FTDSMC (default), 2 PD")
     ap.add_argument("--t-end", type=float, default=100.0)
     ap.add_argument("--step", type=float, default=1e-3)
-    ap.add_argument("--out", type=Path, default=None, help="default: target/fmu/closed_loop.ssp")
+    ap.add_argument("--thrusters", action="store_true",
+                    help="the three-FMU loop: uuv_thrusters between the controller and the plant")
+    ap.add_argument("--thruster-param", action="append", default=[], metavar="NAME=VALUE",
+                    help="a parameter of the thruster FMU (e.g. tau_lag=0, thruster_failed=7, "
+                         "forward_max[1]=40); repeatable; implies --thrusters")
+    ap.add_argument("--out", type=Path, default=None,
+                    help="default: target/fmu/closed_loop.ssp (--thrusters: closed_loop_thrusters.ssp)")
     a = ap.parse_args(argv)
-    out = a.out or fmus.fmu_dir() / fmus.SSP
-    p = ssp.build_ssp(fmus.plant(), fmus.controller(), out, mode=a.mode, t_end=a.t_end, h=a.step)
+    params = dict(kv.split("=", 1) for kv in a.thruster_param)
+    thrusters = a.thrusters or bool(params)
+    out = a.out or fmus.fmu_dir() / (ssp.SSP_THRUSTERS if thrusters else fmus.SSP)
+    p = ssp.build_ssp(fmus.plant(), fmus.controller(), out, mode=a.mode, t_end=a.t_end, h=a.step,
+                      thrusters_fmu=fmus.thrusters() if thrusters else None, thruster_params=params)
     print(p)
 
 

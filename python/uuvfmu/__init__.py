@@ -2,9 +2,10 @@
 
 Modules:
   names     variable-name resolution from each FMU's modelDescription.xml (one place for naming)
+  wiring    the closed loops' connections by name (two FMUs, or three with the thrusters)
   master    the Gauss-Seidel fmpy master of docs/ARCHITECTURE.md (FMU2Slave or FMU3Slave, by
             each FMU's fmiVersion) and the metrics
-  cosim     the same closed loop through OSP libcosim (libcosimpy), loaded from an SSP
+  cosim     the same closed loops through OSP libcosim (libcosimpy), loaded from an SSP
   ssp       writing the closed-loop SSP (SystemStructure.ssd + resources/*.fmu)
   container writing the closed-loop FMU container with fmpy.container_fmu
   results   CSV writing/reading, figures

@@ -1,4 +1,8 @@
-"""Write target/fmu/closed_loop_container.fmu with fmpy's container FMU (fmpy 0.3.32).
+"""Write the closed loop as one FMU with fmpy's container FMU (fmpy 0.3.32):
+target/fmu/closed_loop_container.fmu (plant + controller) and
+target/fmu/closed_loop_thrusters_container.fmu (plant + controller + thrusters: controller tau
+-> thrusters tau_cmd, thrusters tau -> plant tau). The connections are uuvfmu.wiring's (one
+definition for the SSP, the container and libcosim).
 
 fmpy 0.3.32 has no `fmpy.fmucontainer.create_fmu_container` any more: the container is
 `fmpy.container_fmu.cli.create_container_fmu(configuration, unzipdir, filename)` with a
@@ -38,9 +42,11 @@ import shutil
 import tempfile
 import uuid
 import zipfile
+from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import cast
 
-from . import PathArg, names, scenario
+from . import N_AXES, PathArg, names, scenario, wiring
 
 
 def _patch_connection_types(fmu_path: Path) -> int:
@@ -70,62 +76,101 @@ def _patch_connection_types(fmu_path: Path) -> int:
     return fixed
 
 
+# The three-FMU container's file name (next to fmus.CONTAINER, the two-FMU one).
+CONTAINER_THRUSTERS = "closed_loop_thrusters_container.fmu"
+
+# The outputs the container exposes, per component: (base name, n), n elements base[1]..base[n],
+# n = 0 the scalar `base`.
+EXPOSED: dict[str, tuple[tuple[str, int], ...]] = {
+    wiring.PLANT: (("eta", N_AXES), ("nu", N_AXES)),
+    wiring.CONTROLLER: (("tau", N_AXES), ("e", N_AXES), ("s", N_AXES), ("eta_d", N_AXES)),
+    wiring.THRUSTERS: (("tau", N_AXES), ("thrust", 8), ("power", 0), ("alpha", 0)),
+}
+
+
 def build_container(plant_fmu: PathArg, controller_fmu: PathArg, out_path: PathArg, mode: int = 1,
-                    t_end: float = scenario.T_END, h: float = scenario.H) -> Path:
+                    t_end: float = scenario.T_END, h: float = scenario.H,
+                    thrusters_fmu: PathArg | None = None,
+                    thruster_params: Mapping[str, scenario.Value] | None = None,
+                    plant_outputs: Sequence[str] = wiring.MEASUREMENTS) -> Path:
+    """Write the container FMU (FMI 2.0 FMUs inside) to `out_path`; returns it.
+
+    plant + controller, or plant + controller + thrusters when `thrusters_fmu` is given,
+    connected as uuvfmu.wiring.links (`plant_outputs`: the plant outputs wired to the
+    controller's inputs). `mode`: the start value of the container parameter controller.mode;
+    `thruster_params` (names of the thruster FMU's model description, vectors by base name):
+    container parameters thrusters.<element name> with those start values."""
     from fmpy import read_model_description
     from fmpy.container_fmu.cli import create_container_fmu
     from fmpy.container_fmu.config import Component, Configuration, Connection
     from fmpy.model_description import (CoSimulation, DefaultExperiment, ModelDescription,
                                         ModelVariable, Unknown)
 
-    plant_fmu, controller_fmu = Path(plant_fmu), Path(controller_fmu)
+    fmus = {name: Path(fmu)
+            for name, fmu in wiring.component_fmus(plant_fmu, controller_fmu, thrusters_fmu).items()}
+    loop = wiring.links(thrusters=thrusters_fmu is not None, plant_outputs=plant_outputs)
     out_path = Path(out_path)
     out_path.parent.mkdir(parents=True, exist_ok=True)
 
-    md_p = read_model_description(str(plant_fmu))
-    md_c = read_model_description(str(controller_fmu))
-    vp = {v.name: v for v in md_p.modelVariables}
-    vc = {v.name: v for v in md_c.modelVariables}
-    plant = Component(name="plant", filename=plant_fmu, modelDescription=md_p)
-    ctrl = Component(name="controller", filename=controller_fmu, modelDescription=md_c)
-    comp = {"plant": (plant, vp), "controller": (ctrl, vc)}
+    comp: dict[str, tuple[Component, dict[str, ModelVariable]]] = {}
+    for name, fmu in fmus.items():
+        md_fmu = read_model_description(str(fmu))
+        comp[name] = (Component(name=name, filename=fmu, modelDescription=md_fmu),
+                      {v.name: v for v in md_fmu.modelVariables})
 
     variables = [ModelVariable(type="Real", variability="continuous", causality="independent", name="time")]
     mappings = {}
     outputs = []
 
-    def expose(component: str, fmu: PathArg, base: str) -> None:
-        c, vs = comp[component]
-        for nm in names.vector_names(fmu, base):
-            mv = ModelVariable(type="Real", variability="continuous", causality="output",
-                               initial="calculated", name=f"{component}.{nm}",
-                               description=vs[nm].description)
-            variables.append(mv)
-            mappings[mv] = [(c, vs[nm])]
-            outputs.append(mv)
+    for name, exposed in EXPOSED.items():
+        if name not in fmus:
+            continue
+        c, vs = comp[name]
+        for base, n in exposed:
+            for nm in wiring.element_names(fmus[name], base, n):
+                mv = ModelVariable(type="Real", variability="continuous", causality="output",
+                                   initial="calculated", name=f"{name}.{nm}",
+                                   description=vs[nm].description)
+                variables.append(mv)
+                mappings[mv] = [(c, vs[nm])]
+                outputs.append(mv)
 
-    for base in ("eta", "nu"):
-        expose("plant", plant_fmu, base)
-    for base in ("tau", "e", "s", "eta_d"):
-        expose("controller", controller_fmu, base)
-    mode_name = names.scalar_name(controller_fmu, "mode")
-    mode_var = ModelVariable(type="Integer", variability="fixed", causality="parameter",
-                             initial="exact", name=f"controller.{mode_name}", start=str(int(mode)),
-                             description="controller mode: 1 FTDSMC, 2 PD")
-    variables.append(mode_var)
-    mappings[mode_var] = [(ctrl, vc[mode_name])]
+    def parameter(name: str, nm: str, value: names.Scalar, description: str) -> None:
+        c, vs = comp[name]
+        v = vs[nm]
+        if v.type not in ("Real", "Integer"):
+            raise TypeError(f"{fmus[name].name}: parameter '{nm}' is {v.type}; the container "
+                            f"exposes Real and Integer parameters only")
+        start = repr(float(value)) if v.type == "Real" else str(int(value))
+        pv = ModelVariable(type=v.type, variability="fixed", causality="parameter", initial="exact",
+                           name=f"{name}.{nm}", start=start, description=description)
+        variables.append(pv)
+        mappings[pv] = [(c, v)]
+
+    parameter(wiring.CONTROLLER, names.scalar_name(controller_fmu, "mode"), mode,
+              "controller mode: 1 FTDSMC, 2 PD")
+    if thrusters_fmu is not None:
+        for nm, value in scenario.expand(thrusters_fmu, dict(thruster_params or {})).items():
+            parameter(wiring.THRUSTERS, nm, cast(names.Scalar, value),
+                      comp[wiring.THRUSTERS][1][nm].description)
 
     connections = []
-    for a, an, b, bn in names.wiring(plant_fmu, controller_fmu):
+    for a, an, b, bn in wiring.scalar_connections(loop, fmus):
         ca, va = comp[a]
         cb, vb = comp[b]
         connections.append(Connection(ca, [va[an]], cb, [vb[bn]]))
 
+    if thrusters_fmu is not None:
+        model_name = "uuv_closed_loop_thrusters_container"
+        description = "uuv_plant + uuv_controller + uuv_thrusters in fmpy's container FMU"
+    else:
+        model_name = "uuv_closed_loop_container"
+        description = "uuv_plant + uuv_controller in fmpy's container FMU"
     md = ModelDescription(
         fmiVersion="2.0",
-        modelName="uuv_closed_loop_container",
-        instantiationToken="{" + str(uuid.uuid5(uuid.NAMESPACE_URL, "uuv_closed_loop_container")) + "}",
-        description="uuv_plant + uuv_controller in fmpy's container FMU",
+        modelName=model_name,
+        instantiationToken="{" + str(uuid.uuid5(uuid.NAMESPACE_URL, model_name)) + "}",
+        description=description,
         generationTool="scripts/build_container.py (fmpy.container_fmu)",
         defaultExperiment=DefaultExperiment(startTime="0.0", stopTime=repr(float(t_end)), stepSize=repr(h)),
         coSimulation=CoSimulation(modelIdentifier="container_fmu", fixedInternalStepSize=h),
@@ -136,7 +181,7 @@ def build_container(plant_fmu: PathArg, controller_fmu: PathArg, out_path: PathA
             md.outputs.append(Unknown(index=i + 1, variable=v))
             md.initialUnknowns.append(Unknown(index=i + 1, variable=v))
 
-    cfg = Configuration(parallelDoStep=False, modelDescription=md, components=[plant, ctrl],
+    cfg = Configuration(parallelDoStep=False, modelDescription=md, components=[c for c, _ in comp.values()],
                         connections=connections, variableMappings=mappings)
     work = Path(tempfile.mkdtemp(prefix="uuv_container_"))
     try:

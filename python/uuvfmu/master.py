@@ -53,16 +53,16 @@ from fmpy.fmi1 import calloc, free
 from fmpy.logging import addLoggerProxy
 from fmpy.fmi3 import FMU3Slave, fmi3Boolean, fmi3Float64, fmi3ValueReference
 
-from . import N_AXES, PathArg, names
+from . import N_AXES, PathArg, names, wiring
 from .scenario import Params, Value
 
 _EXTRACTED: dict[str, str] = {}
 
 # the vectors moved by the loop's calls, in buffer order
-PLANT_OUTPUTS = ("eta", "eta_dot", "eta_ddot", "nu")      # first 3 = the controller's inputs
+PLANT_OUTPUTS = (*wiring.MEASUREMENTS, "nu")               # first 3 = the controller's inputs
 # measured=True: the controller gets what the navigation system measures; eta, eta_dot recorded
-PLANT_OUTPUTS_MEASURED = ("eta_meas", "eta_dot_meas", "eta_ddot_meas", "nu", "eta", "eta_dot")
-CONTROLLER_INPUTS = ("eta", "eta_dot", "eta_ddot")
+PLANT_OUTPUTS_MEASURED = (*wiring.MEASURED, "nu", "eta", "eta_dot")
+CONTROLLER_INPUTS = wiring.MEASUREMENTS
 CONTROLLER_OUTPUTS = ("tau", "e", "s", "eta_d")           # first = the plant's input
 PLANT_INPUTS = ("tau",)
 THRUSTER_INPUTS = ("tau_cmd",)

@@ -110,27 +110,6 @@ def causality_names(fmu_path: PathArg, causality: str) -> list[str]:
     return [v.name for v in model_description(fmu_path).modelVariables if v.causality == causality]
 
 
-# The closed-loop wiring, by equal names (docs/ARCHITECTURE.md): plant -> controller, controller -> plant.
-PLANT_TO_CONTROLLER = ("eta", "eta_dot", "eta_ddot")
-CONTROLLER_TO_PLANT = ("tau",)
-
-
-def wiring(plant_fmu: PathArg, controller_fmu: PathArg) -> list[tuple[str, str, str, str]]:
-    """(start_element, start_name, end_element, end_name) for every scalar connection.
-
-    Order: plant->controller first, then controller->plant (the fmpy container propagates
-    connections in list order; this order makes its exchange Gauss-Seidel-equivalent).
-    """
-    conns = []
-    for base in PLANT_TO_CONTROLLER:
-        for a, b in zip(vector_names(plant_fmu, base), vector_names(controller_fmu, base)):
-            conns.append(("plant", a, "controller", b))
-    for base in CONTROLLER_TO_PLANT:
-        for a, b in zip(vector_names(controller_fmu, base), vector_names(plant_fmu, base)):
-            conns.append(("controller", a, "plant", b))
-    return conns
-
-
 FLOAT_TYPES = ("Real", "Float64", "Float32")
 INTEGER_TYPES = ("Integer", "Enumeration", "Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32",
                  "Int64", "UInt64")

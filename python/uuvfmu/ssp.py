@@ -1,5 +1,12 @@
-"""Write the closed-loop SSP: target/fmu/closed_loop.ssp =
-   SystemStructure.ssd + resources/uuv_plant.fmu + resources/uuv_controller.fmu   (SSP 1.0)
+"""Write the closed-loop SSP (SSP 1.0) of the FMI 2.0 FMUs:
+   target/fmu/closed_loop.ssp           = SystemStructure.ssd + resources/uuv_plant.fmu
+                                          + resources/uuv_controller.fmu
+   target/fmu/closed_loop_thrusters.ssp = the same + resources/uuv_thrusters.fmu between them
+                                          (controller tau -> thrusters tau_cmd, thrusters tau
+                                          -> plant tau)
+The connections are uuvfmu.wiring's (one definition for the SSP, the container and libcosim);
+the parameter values are the paper scenario's (uuvfmu.scenario) and, for the thrusters, the
+`thruster_params` given (none: the FMU's defaults).
 
 What the two importers accept (read from their sources, fmpy 0.3.32 / libcosim via libcosimpy 0.0.6):
 
@@ -18,7 +25,14 @@ fmpy.ssp (ssd.py, simulation.py)
     the previous step, steps, then outputs are read; connections are applied after all
     components stepped.  Time is accumulated (time += step_size).  The controller's tau that the
     plant uses in step k was computed from plant outputs of t_{k-1}: one step of delay compared
-    with docs/ARCHITECTURE.md's Gauss-Seidel protocol.
+    with docs/ARCHITECTURE.md's Gauss-Seidel protocol.  From the second step on this is the
+    exchange of uuvfmu.master's coupling="jacobi" (and libcosim's), with or without the
+    thrusters.  The first step differs: every connector starts at 0.0 and no outputs are read
+    before it, so in [0, h] the controller's inputs are 0 (not the plant's initial eta_ddot)
+    and the thrusters' command (two FMUs: the plant's tau) is 0 (not the controller's tau of
+    t_0).  With a step whose multiples are exact in binary (uuvfmu.cosim.EXACT_STEP) the
+    accumulated time is k h exactly, and that first step is the only difference: it decays
+    with the loop's transient (tests/python/test_ssp_fmpy.py).
 
 libcosim (ssp_parser.cpp, ssp_loader.cpp)
   * boost::property_tree matches element names literally: the prefixes must be exactly ssd:,
@@ -35,14 +49,14 @@ libcosim (ssp_parser.cpp, ssp_loader.cpp)
 from __future__ import annotations
 
 import zipfile
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, cast
 from xml.sax.saxutils import quoteattr
 
 from fmpy.model_description import ModelVariable
 
-from . import PathArg, names, scenario
+from . import N_AXES, PathArg, names, scenario, wiring
 
 if TYPE_CHECKING:
     from fmpy.ssp.ssd import ParameterSet
@@ -54,10 +68,17 @@ NS = {
     "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations",
 }
 
-# Outputs declared: the connected ones plus a few recorded by fmpy.ssp (each declared connector
-# costs fmpy.ssp one fmi2GetReal per step); inputs declared only when connected.
-PLANT_OUTPUTS = ("eta", "eta_dot", "eta_ddot", "nu")
-CONTROLLER_OUTPUTS = ("tau", "e", "eta_d")
+# The three-FMU SSP's file name (next to fmus.SSP, the two-FMU one).
+SSP_THRUSTERS = "closed_loop_thrusters.ssp"
+
+# Outputs declared besides the connected ones, for fmpy.ssp to record (each declared connector
+# costs fmpy.ssp one fmi2GetReal per step); inputs are declared only when connected.
+# (base name, n): a vector of n elements, n = 0 a scalar variable.
+RECORDED: dict[str, tuple[tuple[str, int], ...]] = {
+    wiring.PLANT: (("nu", N_AXES),),
+    wiring.CONTROLLER: (("e", N_AXES), ("eta_d", N_AXES)),
+    wiring.THRUSTERS: (("thrust", 8), ("power", 0), ("alpha", 0)),
+}
 
 
 def _ssv_value(var: ModelVariable, value: names.Scalar) -> str:
@@ -77,25 +98,22 @@ def _connector(name: str, kind: str, type_: str = "Real") -> str:
     return f'          <ssd:Connector name={quoteattr(name)} kind="{kind}"><ssc:{type_}/></ssd:Connector>'
 
 
-def _component(comp: str, fmu_path: PathArg, source: str, outputs: Iterable[str], inputs: Iterable[str],
-               params: Mapping[str, names.Scalar], h: float) -> str:
+def _component(comp: str, fmu_path: PathArg, outputs: Iterable[tuple[str, int]], inputs: Iterable[str],
+               params: Mapping[str, names.Scalar], pset_name: str, h: float) -> str:
     vs = names.variables(fmu_path)
+    source = f"resources/{names.model_description(fmu_path).coSimulation.modelIdentifier}.fmu"
     lines = [f'      <ssd:Component name="{comp}" type="application/x-fmu-sharedlibrary" source="{source}">',
              "        <ssd:Connectors>"]
     for base in inputs:
         lines += [_connector(nm, "input") for nm in names.vector_names(fmu_path, base)]
-    for base in outputs:
-        try:
-            vec = names.vector_names(fmu_path, base)
-        except KeyError:
-            continue
-        lines += [_connector(nm, "output") for nm in vec]
+    for base, n in outputs:
+        lines += [_connector(nm, "output") for nm in wiring.element_names(fmu_path, base, n)]
     lines.append("        </ssd:Connectors>")
     if params:
         lines += ["        <ssd:ParameterBindings>",
                   "          <ssd:ParameterBinding>",
                   "            <ssd:ParameterValues>",
-                  f'              <ssv:ParameterSet version="1.0" name="paper_{comp}">',
+                  f'              <ssv:ParameterSet version="1.0" name={quoteattr(pset_name)}>',
                   "                <ssv:Parameters>"]
         for nm, value in params.items():
             lines.append(f"                  <ssv:Parameter name={quoteattr(nm)}>{_ssv_value(vs[nm], value)}</ssv:Parameter>")
@@ -114,24 +132,44 @@ def _component(comp: str, fmu_path: PathArg, source: str, outputs: Iterable[str]
 
 
 def ssd_text(plant_fmu: PathArg, controller_fmu: PathArg, mode: int = 1, t_end: float = scenario.T_END,
-             h: float = scenario.H) -> str:
+             h: float = scenario.H, thrusters_fmu: PathArg | None = None,
+             thruster_params: Mapping[str, scenario.Value] | None = None,
+             plant_outputs: Sequence[str] = wiring.MEASUREMENTS) -> str:
+    """SystemStructure.ssd of the closed loop: plant + controller, or plant + controller +
+    thrusters when `thrusters_fmu` is given (FMI 2.0 FMUs), connected as uuvfmu.wiring.links
+    (`plant_outputs`: the plant outputs wired to the controller's inputs), with the paper
+    scenario's parameter values for controller `mode` and `thruster_params` (names as in the
+    thruster FMU's model description; vectors by base name) for the thrusters."""
+    fmus = wiring.component_fmus(plant_fmu, controller_fmu, thrusters_fmu)
+    loop = wiring.links(thrusters=thrusters_fmu is not None, plant_outputs=plant_outputs)
     # the SSP's FMUs are FMI 2.0 (wired by scalar element names): expand gave scalars only
     params = cast("dict[str, dict[str, names.Scalar]]",
                   scenario.scenario_params(plant_fmu, controller_fmu, mode=mode))
-    wires = names.wiring(plant_fmu, controller_fmu)
+    pset_names = {comp: f"paper_{comp}" for comp in params}
+    if thrusters_fmu is not None:
+        params[wiring.THRUSTERS] = cast("dict[str, names.Scalar]",
+                                        scenario.expand(thrusters_fmu, dict(thruster_params or {})))
+        pset_names[wiring.THRUSTERS] = wiring.THRUSTERS
+        name, description = "uuv_closed_loop_thrusters", \
+            "uuv_plant + uuv_controller + uuv_thrusters: controller tau -> thrusters tau_cmd, thrusters tau -> plant"
+    else:
+        name, description = "uuv_closed_loop", "uuv_plant + uuv_controller, wired by equal names"
     xmlns = " ".join(f'xmlns:{p}="{u}"' for p, u in NS.items())
     parts = [
         '<?xml version="1.0" encoding="UTF-8"?>',
-        f'<ssd:SystemStructureDescription {xmlns} name="uuv_closed_loop" version="1.0">',
-        '  <ssd:System name="closed_loop" description="uuv_plant + uuv_controller, wired by equal names">',
+        f'<ssd:SystemStructureDescription {xmlns} name="{name}" version="1.0">',
+        f'  <ssd:System name="closed_loop" description={quoteattr(description)}>',
         "    <ssd:Elements>",
-        _component("plant", plant_fmu, "resources/uuv_plant.fmu", PLANT_OUTPUTS, ("tau",), params["plant"], h),
-        _component("controller", controller_fmu, "resources/uuv_controller.fmu", CONTROLLER_OUTPUTS,
-                   ("eta", "eta_dot", "eta_ddot"), params["controller"], h),
+    ]
+    for comp, fmu in fmus.items():
+        outputs = [(base, N_AXES) for base in wiring.outputs_of(comp, loop)] + list(RECORDED[comp])
+        parts.append(_component(comp, fmu, outputs, wiring.inputs_of(comp, loop), params[comp],
+                                pset_names[comp], h))
+    parts += [
         "    </ssd:Elements>",
         "    <ssd:Connections>",
     ]
-    for a, an, b, bn in wires:
+    for a, an, b, bn in wiring.scalar_connections(loop, fmus):
         parts.append(f"      <ssd:Connection startElement=\"{a}\" startConnector={quoteattr(an)} "
                      f"endElement=\"{b}\" endConnector={quoteattr(bn)}/>")
     parts += [
@@ -153,14 +191,20 @@ def ssd_text(plant_fmu: PathArg, controller_fmu: PathArg, mode: int = 1, t_end: 
 
 
 def build_ssp(plant_fmu: PathArg, controller_fmu: PathArg, out_path: PathArg, mode: int = 1,
-              t_end: float = scenario.T_END, h: float = scenario.H) -> Path:
+              t_end: float = scenario.T_END, h: float = scenario.H, thrusters_fmu: PathArg | None = None,
+              thruster_params: Mapping[str, scenario.Value] | None = None,
+              plant_outputs: Sequence[str] = wiring.MEASUREMENTS) -> Path:
+    """Write the SSP (SystemStructure.ssd of `ssd_text` + the FMUs under resources/) to
+    `out_path` (written to a temporary file first, then renamed); returns `out_path`."""
     out_path = Path(out_path)
     out_path.parent.mkdir(parents=True, exist_ok=True)
+    text = ssd_text(plant_fmu, controller_fmu, mode, t_end, h, thrusters_fmu=thrusters_fmu,
+                    thruster_params=thruster_params, plant_outputs=plant_outputs)
     tmp = out_path.with_suffix(".ssp.tmp")
     with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
-        z.writestr("SystemStructure.ssd", ssd_text(plant_fmu, controller_fmu, mode, t_end, h))
-        z.write(plant_fmu, "resources/uuv_plant.fmu")
-        z.write(controller_fmu, "resources/uuv_controller.fmu")
+        z.writestr("SystemStructure.ssd", text)
+        for fmu in wiring.component_fmus(plant_fmu, controller_fmu, thrusters_fmu).values():
+            z.write(fmu, f"resources/{names.model_description(fmu).coSimulation.modelIdentifier}.fmu")
     tmp.replace(out_path)
     return out_path
 
