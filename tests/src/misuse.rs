@@ -2,7 +2,8 @@
 //! `tests/tests/misuse3.rs` (FMI 3.0). Each battery is one table of [`Case`]s that drives both
 //! its test and its section of `docs/MISUSE.md`; what differs between the FMI versions (how
 //! an instance is brought into a state, read in full, taken through the rest of its life
-//! cycle) is the battery's [`Host`].
+//! cycle) is the battery's [`Host`]. Both run on the FMUs of [`IDS`]; a case names the ones
+//! it applies to ([`On`]).
 //!
 //! For every case and FMU, [`run`] checks (a) the exact status, (b) a captured log message
 //! with that status that names the function and contains the case's excerpt (or, without
@@ -11,8 +12,38 @@
 //! for bit, and its time) and that the next valid call of the life cycle succeeds, or the
 //! case's own checks.
 
-use crate::{ERROR, Log, OK, Status, stray_messages, workspace_root};
+use crate::{ERROR, Log, OK, Status, controller, plant, stray_messages, thrusters, workspace_root};
 use std::fmt::Debug;
+
+/// The FMUs every battery runs on, in the order of [`Host::fmus`] and of the indices
+/// [`On::indices`] picks.
+pub const IDS: [&str; 3] = [plant::ID, controller::ID, thrusters::ID];
+
+/// The number of FMUs in words, for the documentation ("runs over the three FMUs").
+const N_FMUS_IN_WORDS: &str = match IDS.len() {
+    2 => "two",
+    3 => "three",
+    4 => "four",
+    _ => panic!("name the number of FMUs in words"),
+};
+
+/// The position of the FMU `id` in [`IDS`] (and in [`Host::fmus`]).
+pub fn index_of(id: &str) -> usize {
+    IDS.iter()
+        .position(|&x| x == id)
+        .unwrap_or_else(|| panic!("{id} is not an FMU of the batteries"))
+}
+
+/// The position of the FMU after `id` in [`IDS`], cyclically: "another FMU" for the cases
+/// that need one (a foreign FMU state).
+pub fn next_of(id: &str) -> usize {
+    (index_of(id) + 1) % IDS.len()
+}
+
+/// Leaks a generated string (cases name themselves, and their messages, with `&'static str`).
+pub fn leak(s: String) -> &'static str {
+    Box::leak(s.into_boxed_str())
+}
 
 /// What one battery tests through: its FMU and instance types and its life cycle.
 pub trait Host: Sized + 'static {
@@ -28,8 +59,8 @@ pub trait Host: Sized + 'static {
     /// The state of a fresh instance (instantiation cases start there).
     const INSTANTIATED: Self::Start;
 
-    /// `[plant, controller]`, loaded once.
-    fn fmus() -> &'static [Self::Fmu; 2];
+    /// The FMUs of [`IDS`], in that order, loaded once.
+    fn fmus() -> &'static [Self::Fmu; IDS.len()];
     fn id(f: &Self::Fmu) -> &str;
     /// `fmi2OK`, `fmi3Error`, ...
     fn status_name(s: Status) -> &'static str;
@@ -59,7 +90,11 @@ pub trait Host: Sized + 'static {
 pub enum On {
     Plant,
     Controller,
-    Both,
+    Thrusters,
+    /// The plant and the controller (a case about variables the thrusters do not have).
+    PlantAndController,
+    /// Every FMU of [`IDS`].
+    All,
 }
 
 impl On {
@@ -67,12 +102,24 @@ impl On {
         match self {
             On::Plant => "plant",
             On::Controller => "controller",
-            On::Both => "both",
+            On::Thrusters => "thrusters",
+            On::PlantAndController => "plant, controller",
+            On::All => "all",
+        }
+    }
+    /// The positions in [`IDS`] of the FMUs the case runs on.
+    pub fn indices(self) -> &'static [usize] {
+        match self {
+            On::Plant => &[0],
+            On::Controller => &[1],
+            On::Thrusters => &[2],
+            On::PlantAndController => &[0, 1],
+            On::All => &[0, 1, 2],
         }
     }
     /// How many FMUs the case runs on.
     pub fn runs(self) -> usize {
-        if self == On::Both { 2 } else { 1 }
+        self.indices().len()
     }
 }
 
@@ -293,18 +340,13 @@ fn run_instantiate<H: Host>(
 /// documentation: (number, case, the first FMU's message). Every case runs; if any failed,
 /// panics at the end naming each failure.
 pub fn run_all<H: Host>(table: &[Case<H>], first: usize) -> Vec<(usize, &Case<H>, String)> {
-    let [p, ctl] = H::fmus();
+    let fmus = H::fmus();
     let mut rows = Vec::with_capacity(table.len());
     let mut failed = Vec::new();
     for (k, c) in table.iter().enumerate() {
         let k = k + first;
-        let targets: Vec<&H::Fmu> = match c.on {
-            On::Plant => vec![p],
-            On::Controller => vec![ctl],
-            On::Both => vec![p, ctl],
-        };
         let mut msg = None;
-        for f in targets {
+        for f in c.on.indices().iter().map(|&j| &fmus[j]) {
             match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(c, f, k))) {
                 Ok(m) => {
                     msg.get_or_insert(m);
@@ -384,7 +426,7 @@ pub fn table_rows<H: Host>(rows: &[(usize, &Case<H>, String)]) -> String {
     s
 }
 
-/// (cases, misuses: those not answered as a valid call, runs over the two FMUs).
+/// (cases, misuses: those not answered as a valid call, runs over the FMUs).
 pub fn totals<H: Host>(rows: &[(usize, &Case<H>, String)]) -> (usize, usize, usize) {
     let misuse = rows
         .iter()
@@ -392,6 +434,11 @@ pub fn totals<H: Host>(rows: &[(usize, &Case<H>, String)]) -> (usize, usize, usi
         .count();
     let runs = rows.iter().map(|(_, c, _)| c.on.runs()).sum();
     (rows.len(), misuse, runs)
+}
+
+/// "runs over the three FMUs": how the documentation counts `runs` (of [`totals`]).
+pub fn runs_over_the_fmus(runs: usize) -> String {
+    format!("{runs} runs over the {N_FMUS_IN_WORDS} FMUs")
 }
 
 /// The environment variable that regenerates `docs/MISUSE.md`.

@@ -1,5 +1,6 @@
 //! Issue 5b: randomized call sequences. Random sequences of all 34 FMI 2.0 CS functions on
-//! both packaged FMUs, with random and mostly invalid arguments: NULL arrays with `nvr > 0`,
+//! the three packaged FMUs (plant, controller, thrusters), with random and mostly invalid
+//! arguments: NULL arrays with `nvr > 0`,
 //! unknown value references, NaN/inf/huge/subnormal values, calls in every state, `h <= 0`
 //! or NaN, FMU-state blobs truncated, bit-flipped, extended or random, bad instantiation
 //! arguments. Never a NULL or dangling component, never an `nvr` larger than its array: that
@@ -12,7 +13,8 @@
 //! returned with OK are non-NULL; the instance can always be freed; no call takes longer
 //! than `UUV_FUZZ_CALL_TIMEOUT_S` (default 60 s; a watchdog aborts with the seed).
 //!
-//! * `UUV_FUZZ_CALLS` (default 500000, about 1 s): calls to make in total (split over the FMUs).
+//! * `UUV_FUZZ_CALLS` (default 750000, about 1.5 s): calls to make in total (split evenly over
+//!   the FMUs: 250000 each by default).
 //! * `UUV_FUZZ_SEED` (default fixed): the base seed; case `k` uses `mix(seed, k)`.
 //! * `UUV_FUZZ_CASE=k`: replay only case `k` (with `UUV_FUZZ_TRACE=1`: print every call).
 //!
@@ -23,9 +25,18 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
-use uuv_fmu_tests::{Fmu, Packaged, controller, plant, sys};
+use uuv_fmu_tests::{Fmu, Packaged, controller, plant, sys, thrusters};
 
-const DEFAULT_CALLS: u64 = 500_000;
+/// The FMUs fuzzed, each with its random streams: (id, FMI 2.0 user build, FMI 2.0 test
+/// build, FMI 3.0 user build, FMI 3.0 test build). Every FMU and API has its own stream, so
+/// adding an FMU leaves the others' call sequences as they were.
+const FMUS: [(&str, [u64; 4]); 3] = [
+    (plant::ID, [0, 6, 3, 8]),
+    (controller::ID, [1, 7, 4, 9]),
+    (thrusters::ID, [2, 10, 5, 11]),
+];
+/// 250000 calls per FMU on the binaries users get.
+const DEFAULT_CALLS: u64 = 250_000 * FMUS.len() as u64;
 /// The test build (with the panic-on-step hook) gets `1 / TEST_BUILD_SHARE` of the calls on
 /// top of those on the binaries users get.
 const TEST_BUILD_SHARE: u64 = 10;
@@ -173,17 +184,18 @@ fn random_call_sequences_never_crash_hang_or_return_nan() {
 
     // The binaries users get, then the test build (target/fmu-test, a tenth as many calls),
     // where the instance named PANIC_ON_STEP_INSTANCE_NAME panics in fmi2DoStep.
-    let user = [plant::ID, controller::ID].map(Fmu::load);
-    let test = [plant::ID, controller::ID].map(|id| Fmu::load_path(&fmu_test_path(id)));
+    let user = FMUS.map(|(id, _)| Fmu::load(id));
+    let test = FMUS.map(|(id, _)| Fmu::load_path(&fmu_test_path(id)));
+    let n_fmus = FMUS.len() as u64;
     let started = Instant::now();
     let mut made = 0;
-    for (i, fmu) in user.iter().enumerate() {
-        let n = total.div_ceil(2);
-        made += fmi2::fuzz_fmu(fmu, seed, i as u64, n, only_case, &progress, false);
+    for (fmu, (_, streams)) in user.iter().zip(FMUS) {
+        let n = total.div_ceil(n_fmus);
+        made += fmi2::fuzz_fmu(fmu, seed, streams[0], n, only_case, &progress, false);
     }
-    for (i, fmu) in test.iter().enumerate() {
-        let n = (total / TEST_BUILD_SHARE).div_ceil(2);
-        made += fmi2::fuzz_fmu(fmu, seed, 6 + i as u64, n, only_case, &progress, true);
+    for (fmu, (_, streams)) in test.iter().zip(FMUS) {
+        let n = (total / TEST_BUILD_SHARE).div_ceil(n_fmus);
+        made += fmi2::fuzz_fmu(fmu, seed, streams[1], n, only_case, &progress, true);
     }
     let secs = started.elapsed().as_secs_f64();
     eprintln!(

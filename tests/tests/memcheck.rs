@@ -1,14 +1,20 @@
-//! Issues 5b and 13: short C-ABI sessions for `scripts/valgrind-check` (valgrind memcheck
+//! Issues 5b, 13 and 16: short C-ABI sessions for `scripts/valgrind-check` (valgrind memcheck
 //! must report 0 errors and 0 bytes definitely or indirectly lost), one through the FMI 2.0
 //! ABI and one through the FMI 3.0 ABI. They also run as ordinary tests.
 //!
-//! Both FMUs are loaded through the importer (unzipped into a temporary directory, dlopen'ed),
-//! then: a closed loop of 1000 steps, misuse (unknown vrs, NaN, NULL arrays, bad steps,
+//! The three FMUs (plant, controller, thrusters) are loaded through the importer (unzipped
+//! into a temporary directory, dlopen'ed), then: a closed loop of 1000 steps, the same loop
+//! with the thrusters between the controller and the plant (300 steps), misuse of each FMU
+//! (unknown vrs, NaN, NULL arrays, bad steps,
 //! illegal call sequences, unknown log categories), logging on, FMU state get / update /
 //! set / serialize / deserialize (also corrupted blobs) / free, a discarded step, reset and
 //! re-initialization, the panic-on-step instance (fmi2Fatal / fmi3Fatal, freed afterwards,
 //! with an FMU state held across the panic), and at the end every instance, the libraries
-//! and the temporary directories are released. The FMI 3.0 session adds what only that API
+//! and the temporary directories are released. The thruster FMU's own session: its refused
+//! parameters (`layout`, `thruster_failed`, weights, a failed thruster the layout does not
+//! have at initialization, so an error message and a failed initialization), absurd limits
+//! whose `power` overflows (refused when read), refused sets after initialization, its FMU
+//! state round trip and reset. The FMI 3.0 session adds what only that API
 //! has: array value references and `nValues` mismatches, `time`, the unsupported functions
 //! (event mode, clocks, derivatives, Model Exchange), refused instantiations (token,
 //! `eventModeUsed`, required intermediate variables, no logger), the out-arguments of
@@ -18,14 +24,53 @@
 use fmi::traits::FmiImport;
 use fmi3_cs::vrs::fmi3_vr;
 use fmu_host::workspace::{fmu_test_path, fmu3_test_path};
-use uuv_fmu_tests::fmi3::{Fmu3, FmuState3, StepOut, VarType, paper_instances3, sys as sys3};
+use uuv_fmu_tests::fmi3::{
+    Fmu3, FmuState3, Instance3, StepOut, VarType, paper_instances3, sys as sys3,
+};
 use uuv_fmu_tests::{
-    ClosedLoop, DISCARD, ERROR, FATAL, Fmu, FmuState, OK, PANIC_ON_STEP_INSTANCE_NAME, Packaged,
-    controller, diff_runs, paper_instances, plant, sys,
+    ClosedLoop, CsSlave, DISCARD, ERROR, FATAL, Fmu, FmuState, Instance, OK,
+    PANIC_ON_STEP_INSTANCE_NAME, Packaged, consecutive, controller, diff_runs, paper_instances,
+    plant, sys, thrusters,
 };
 
 const STEPS: usize = 1000;
+/// The steps of the closed loop with the thrusters.
+const THRUSTER_STEPS: usize = 300;
 const H: f64 = 1e-3;
+
+/// `n` steps of the closed loop with the thruster FMU between the controller and the plant,
+/// over any API (the instances speak in the FMUs' element value references): at each t_k the
+/// plant's eta, eta_dot, eta_ddot go to the controller, its tau to the thrusters' tau_cmd,
+/// their tau to the plant; then the plant, the controller and the thrusters step.
+fn thruster_loop<S: CsSlave>(p: &mut S, c: &mut S, t: &mut S, n: usize) {
+    let mut y = [0.0; 15];
+    let (mut tau, mut force) = ([0.0; 5], [0.0; 5]);
+    for k in 0..n {
+        let tk = k as f64 * H;
+        assert_eq!(p.get_reals(&consecutive::<15>(plant::vr::ETA), &mut y), OK);
+        assert_eq!(c.set_reals(&consecutive::<15>(controller::vr::ETA), &y), OK);
+        assert_eq!(
+            c.get_reals(&consecutive::<5>(controller::vr::TAU), &mut tau),
+            OK
+        );
+        assert_eq!(
+            t.set_reals(&consecutive::<5>(thrusters::vr::TAU_CMD), &tau),
+            OK
+        );
+        assert_eq!(
+            t.get_reals(&consecutive::<5>(thrusters::vr::TAU), &mut force),
+            OK
+        );
+        assert_eq!(p.set_reals(&consecutive::<5>(plant::vr::TAU), &force), OK);
+        assert_eq!(p.step(tk, H), OK, "plant step {k}");
+        assert_eq!(c.step(tk, H), OK, "controller step {k}");
+        assert_eq!(t.step(tk, H), OK, "thrusters step {k}");
+    }
+    assert!(
+        force.iter().any(|&x| x != 0.0),
+        "the thrusters never pushed"
+    );
+}
 
 fn misuse(fmu: &Fmu) {
     let i = fmu.instantiate(&format!("{}-misuse", fmu.id()));
@@ -149,6 +194,92 @@ fn discard(p: &Fmu) {
     i.free();
 }
 
+/// What only the thruster FMU refuses, its absurd limits, its FMU state and reset.
+fn thruster_session(t: &Fmu) {
+    use thrusters::vr;
+    let i = t.instantiate("thrusters-session");
+    assert_eq!(i.enter_init(0.0, None), OK);
+    assert_eq!(i.set_integer(&[vr::LAYOUT], &[3]), ERROR);
+    assert_eq!(i.set_integer(&[vr::THRUSTER_FAILED], &[9]), ERROR);
+    assert_eq!(i.set_reals(vr::WEIGHTS, &[0.0; 8]), ERROR);
+    assert_eq!(i.set_real(&[vr::FORWARD_MAX], &[f64::NAN]), ERROR);
+    assert_eq!(i.set_real(&[vr::DEAD_BAND], &[-1.0]), ERROR);
+    // A failed thruster the five-thruster layout does not have: refused at initialization
+    // (and the outputs of initialization mode with it).
+    assert_eq!(
+        i.set_integer(
+            &[vr::LAYOUT, vr::THRUSTER_FAILED],
+            &[thrusters::LAYOUT_FIVE, 7]
+        ),
+        OK
+    );
+    assert_eq!(i.get_real(&[vr::TAU], &mut [0.0]), ERROR);
+    assert_eq!(i.exit_init(), ERROR);
+    // Absurd limits: the power of a huge command overflows and is refused when read.
+    assert_eq!(
+        i.set_integer(
+            &[vr::LAYOUT, vr::THRUSTER_FAILED],
+            &[thrusters::LAYOUT_BLUEROV2_HEAVY, 0]
+        ),
+        OK
+    );
+    assert_eq!(i.set_reals(vr::FORWARD_MAX, &[1e308; 8]), OK);
+    assert_eq!(i.set_reals(vr::REVERSE_MAX, &[1e308; 8]), OK);
+    assert_eq!(i.exit_init(), OK);
+    assert_eq!(i.set_reals(vr::TAU_CMD, &[1e308; 5]), OK);
+    assert_eq!(i.do_step(0.0, H), OK);
+    assert_eq!(i.get_real(&[vr::POWER], &mut [0.0]), ERROR);
+    assert!(i.reals::<8>(vr::THRUST).iter().all(|x| x.is_finite()));
+    assert_eq!(i.set_real(&[vr::TAU_CMD], &[f64::INFINITY]), ERROR);
+    assert_eq!(i.set_real(&[vr::TAU], &[1.0]), ERROR, "an output");
+    assert_eq!(
+        i.set_integer(&[vr::LAYOUT], &[1]),
+        ERROR,
+        "after initialization"
+    );
+    i.free();
+
+    // The FMU state: get, update in place, serialize, deserialize into new and existing, set.
+    let i = t.instantiate("thrusters-state");
+    i.init(0.0);
+    let mut k = 0;
+    let mut run = |n: usize| {
+        for _ in 0..n {
+            let x = k as f64 * H;
+            let cmd = [300.0 * x.sin(), 50.0, -80.0 * x, 10.0, -5.0];
+            assert_eq!(i.set_reals(vr::TAU_CMD, &cmd), OK);
+            assert_eq!(i.do_step(x, H), OK);
+            k += 1;
+        }
+    };
+    run(50);
+    let mut st = FmuState::NULL;
+    assert_eq!(i.get_fmu_state(&mut st), OK);
+    run(20);
+    assert_eq!(i.get_fmu_state(&mut st), OK, "update in place");
+    let blob = i.serialize_fmu_state(st).unwrap();
+    let mut fresh = FmuState::NULL;
+    assert_eq!(i.deserialize_fmu_state(&blob, &mut fresh), OK);
+    assert_eq!(i.deserialize_fmu_state(&blob, &mut st), OK, "into existing");
+    assert_eq!(
+        i.deserialize_fmu_state(&blob[..blob.len() - 3], &mut fresh),
+        ERROR
+    );
+    assert_eq!(i.set_fmu_state(fresh), OK);
+    let out = i.reals::<16>(vr::TAU);
+    assert_eq!(i.set_fmu_state(st), OK);
+    assert_eq!(i.reals::<16>(vr::TAU), out);
+    for s in [&mut st, &mut fresh] {
+        assert_eq!(i.free_fmu_state(s), OK);
+        assert!(s.is_null());
+    }
+    assert_eq!(i.reset(), OK);
+    i.init(0.0);
+    assert_eq!(i.do_step(0.0, H), OK);
+    assert_eq!(i.terminate(), OK);
+    i.free();
+}
+
 fn panic_instance(fmu: &Fmu) {
     let i = fmu.instantiate(PANIC_ON_STEP_INSTANCE_NAME);
     i.init(0.0);
@@ -194,24 +325,33 @@ fn pin3(fmu: &Fmu3) {
 #[test]
 fn a_c_abi_session_that_valgrind_finds_clean() {
     // The test build (target/fmu-test): the session includes the panic-on-step instance.
-    let (p, c) = (
-        Fmu::load_path(&fmu_test_path(plant::ID)),
-        Fmu::load_path(&fmu_test_path(controller::ID)),
-    );
-    pin(&p);
-    pin(&c);
+    let [p, c, t] =
+        [plant::ID, controller::ID, thrusters::ID].map(|id| Fmu::load_path(&fmu_test_path(id)));
+    for fmu in [&p, &c, &t] {
+        pin(fmu);
+    }
     {
         let (pi, ci) = paper_instances(&p, &c, controller::MODE_FTDSMC, "-memcheck");
         let samples = ClosedLoop::new(pi, ci, H).run(STEPS).unwrap();
         assert_eq!(samples.len(), STEPS + 1);
     }
-    for fmu in [&p, &c] {
+    {
+        let (mut pi, mut ci) = paper_instances(&p, &c, controller::MODE_FTDSMC, "-thrusters");
+        let mut ti: Instance = t.instantiate("thrusters-loop");
+        ti.init(0.0);
+        thruster_loop(&mut pi, &mut ci, &mut ti, THRUSTER_STEPS);
+        for i in [&pi, &ci, &ti] {
+            assert_eq!(i.terminate(), OK);
+        }
+    }
+    for fmu in [&p, &c, &t] {
         misuse(fmu);
         panic_instance(fmu);
     }
+    thruster_session(&t);
     fmu_state_round_trip(&p, &c);
     discard(&p);
-    drop((p, c));
+    drop((p, c, t));
 }
 
 // ---- the FMI 3.0 session -------------------------------------------------------------------
@@ -220,12 +360,14 @@ fn real(vr: u32) -> u32 {
     fmi3_vr(VarType::Real, vr)
 }
 
-/// The first Real input of `fmu` (an array: `tau` of the plant, `eta` of the controller).
+/// The first Real input of `fmu` (an array of 5: `tau` of the plant, `eta` of the
+/// controller, `tau_cmd` of the thrusters).
 fn first_input(fmu: &Fmu3) -> u32 {
-    real(if fmu.id() == plant::ID {
-        plant::vr::TAU
-    } else {
-        controller::vr::ETA
+    real(match fmu.id() {
+        plant::ID => plant::vr::TAU,
+        controller::ID => controller::vr::ETA,
+        thrusters::ID => thrusters::vr::TAU_CMD,
+        id => panic!("{id}: not an FMU of the session"),
     })
 }
 
@@ -537,6 +679,106 @@ fn discard3(p: &Fmu3) {
     drop(i);
 }
 
+/// [`thruster_session`] through the FMI 3.0 ABI.
+fn thruster_session3(t: &Fmu3) {
+    use thrusters::vr;
+    let (layout, failed) = (
+        fmi3_vr(VarType::Integer, vr::LAYOUT),
+        fmi3_vr(VarType::Integer, vr::THRUSTER_FAILED),
+    );
+    let (cmd, tau, thrust, power) = (
+        real(vr::TAU_CMD),
+        real(vr::TAU),
+        real(vr::THRUST),
+        real(vr::POWER),
+    );
+    let (fwd, rev, weights) = (
+        real(vr::FORWARD_MAX),
+        real(vr::REVERSE_MAX),
+        real(vr::WEIGHTS),
+    );
+    let i = t.instantiate("thrusters-session3");
+    assert_eq!(i.enter_init(0.0, None), OK);
+    assert_eq!(i.set_int32(&[layout], &[3]), ERROR);
+    assert_eq!(i.set_int32(&[failed], &[9]), ERROR);
+    assert_eq!(i.set_float64(&[weights], &[0.0; 8]), ERROR);
+    assert_eq!(
+        i.set_float64(&[fwd], &[1.0; 5]),
+        ERROR,
+        "nValues of an 8-array"
+    );
+    assert_eq!(i.set_float64(&[fwd], &[f64::NAN; 8]), ERROR);
+    assert_eq!(
+        i.set_float64(&[thrust + 3], &[0.0]),
+        ERROR,
+        "inside an array"
+    );
+    assert_eq!(
+        i.set_int32(&[layout, failed], &[thrusters::LAYOUT_FIVE, 7]),
+        OK
+    );
+    assert_eq!(i.get_float64(&[tau], &mut [0.0; 5]), ERROR);
+    assert_eq!(i.exit_init(), ERROR);
+    assert_eq!(
+        i.set_int32(&[layout, failed], &[thrusters::LAYOUT_BLUEROV2_HEAVY, 0]),
+        OK
+    );
+    assert_eq!(i.set_float64(&[fwd, rev], &[1e308; 16]), OK);
+    assert_eq!(i.exit_init(), OK);
+    assert_eq!(i.set_float64(&[cmd], &[1e308; 5]), OK);
+    assert_eq!(i.do_step(0.0, H).0, OK);
+    assert_eq!(i.get_float64(&[power], &mut [0.0]), ERROR);
+    assert!(i.float64s(thrust).iter().all(|x| x.is_finite()));
+    assert_eq!(i.set_float64(&[cmd], &[f64::INFINITY; 5]), ERROR);
+    assert_eq!(i.set_float64(&[tau], &[1.0; 5]), ERROR, "an output");
+    assert_eq!(i.set_int32(&[layout], &[1]), ERROR, "after initialization");
+    drop(i);
+
+    let i = t.instantiate("thrusters-state3");
+    i.init(0.0);
+    let mut k = 0;
+    let mut run = |n: usize| {
+        for _ in 0..n {
+            let x = k as f64 * H;
+            let c = [300.0 * x.sin(), 50.0, -80.0 * x, 10.0, -5.0];
+            assert_eq!(i.set_float64(&[cmd], &c), OK);
+            assert_eq!(i.do_step(x, H).0, OK);
+            k += 1;
+        }
+    };
+    run(50);
+    let mut st = FmuState3::default();
+    assert_eq!(i.get_fmu_state(&mut st), OK);
+    run(20);
+    let held = st.0;
+    assert_eq!(i.get_fmu_state(&mut st), OK, "update in place");
+    assert_eq!(st.0, held);
+    let blob = i.serialize_fmu_state(&st).unwrap();
+    let mut fresh = FmuState3::default();
+    assert_eq!(i.deserialize_fmu_state(&blob, &mut fresh), OK);
+    assert_eq!(i.deserialize_fmu_state(&blob, &mut st), OK, "into existing");
+    assert_eq!(st.0, held);
+    let mut other = FmuState3::default();
+    assert_eq!(
+        i.deserialize_fmu_state(&blob[..blob.len() - 3], &mut other),
+        ERROR
+    );
+    assert!(other.0.is_null());
+    assert_eq!(i.set_fmu_state(&fresh), OK);
+    let out = i.float64s(thrust);
+    assert_eq!(i.set_fmu_state(&st), OK);
+    assert_eq!(i.float64s(thrust), out);
+    for s in [&mut st, &mut fresh] {
+        assert_eq!(i.free_fmu_state(s), OK);
+        assert!(s.0.is_null());
+    }
+    assert_eq!(i.reset(), OK);
+    i.init(0.0);
+    assert_eq!(i.do_step(0.0, H).0, OK);
+    assert_eq!(i.terminate(), OK);
+    drop(i);
+}
+
 fn panic_instance3(fmu: &Fmu3) {
     let i = fmu.instantiate(PANIC_ON_STEP_INSTANCE_NAME);
     i.init(0.0);
@@ -575,12 +817,11 @@ fn fmi2_blob(p: &Fmu) -> Vec<u8> {
 #[test]
 fn an_fmi3_c_abi_session_that_valgrind_finds_clean() {
     // The test build (target/fmu-test/fmi3): the session includes the panic-on-step instance.
-    let (p, c) = (
-        Fmu3::load_path(&fmu3_test_path(plant::ID)),
-        Fmu3::load_path(&fmu3_test_path(controller::ID)),
-    );
-    pin3(&p);
-    pin3(&c);
+    let [p, c, t] =
+        [plant::ID, controller::ID, thrusters::ID].map(|id| Fmu3::load_path(&fmu3_test_path(id)));
+    for fmu in [&p, &c, &t] {
+        pin3(fmu);
+    }
     let p2 = Fmu::load(plant::ID);
     pin(&p2);
     let blob2 = fmi2_blob(&p2);
@@ -589,12 +830,22 @@ fn an_fmi3_c_abi_session_that_valgrind_finds_clean() {
         let samples = ClosedLoop::new(pi, ci, H).run(STEPS).unwrap();
         assert_eq!(samples.len(), STEPS + 1);
     }
-    for fmu in [&p, &c] {
+    {
+        let (mut pi, mut ci) = paper_instances3(&p, &c, controller::MODE_FTDSMC, "-thrusters3");
+        let mut ti: Instance3 = t.instantiate("thrusters-loop3");
+        ti.init(0.0);
+        thruster_loop(&mut pi, &mut ci, &mut ti, THRUSTER_STEPS);
+        for i in [&pi, &ci, &ti] {
+            assert_eq!(i.terminate(), OK);
+        }
+    }
+    for fmu in [&p, &c, &t] {
         misuse3(fmu, &blob2);
         refused_instantiations(fmu);
         panic_instance3(fmu);
     }
+    thruster_session3(&t);
     fmu_state_round_trip3(&p, &c);
     discard3(&p);
-    drop((p, c, p2));
+    drop((p, c, t, p2));
 }

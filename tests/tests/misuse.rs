@@ -2,25 +2,26 @@
 //! "arguments", "FMU state" and "logging" sections, through the C ABI of the packaged FMUs.
 //!
 //! One table ([`cases`], in the modules under `misuse/`) drives both the test and the FMI 2.0
-//! section of `docs/MISUSE.md`: each case says on which FMU(s) it runs, from which state, what
-//! it calls, the exact status it must get and a piece of the message the host's logger must
-//! receive. The runner (`uuv_fmu_tests::misuse`, shared with the FMI 3.0 battery
-//! `misuse3.rs`) checks for every case and FMU (a) the exact status, (b) a captured log
-//! message with that status that names the function and contains the excerpt, (c) that the
-//! instance is unchanged (every Real, Integer and Boolean value, bit for bit, and its time)
-//! and that the next valid call of the normal life cycle succeeds. The documentation table is
-//! regenerated from the same table and compared with the committed file
-//! (`UPDATE_MISUSE_DOC=1` rewrites it).
+//! section of `docs/MISUSE.md`: each case says on which of the three FMUs (plant, controller,
+//! thrusters) it runs, from which state, what it calls, the exact status it must get and a
+//! piece of the message the host's logger must receive. The runner (`uuv_fmu_tests::misuse`,
+//! shared with the FMI 3.0 battery `misuse3.rs`) checks for every case and FMU (a) the exact
+//! status, (b) a captured log message with that status that names the function and contains
+//! the excerpt, (c) that the instance is unchanged (every Real, Integer and Boolean value,
+//! bit for bit, and its time) and that the next valid call of the normal life cycle succeeds.
+//! The documentation table is regenerated from the same table and compared with the committed
+//! file (`UPDATE_MISUSE_DOC=1` rewrites it).
 
 use std::f64::consts::FRAC_PI_2;
 use std::ptr;
 use std::sync::OnceLock;
 use uuv_fmu_tests::Packaged;
 
-use uuv_fmu_tests::misuse::{self, Act, Expect, Host, On, table_rows, totals};
+use fmi::fmi2::schema::ScalarVariableElement;
+use uuv_fmu_tests::misuse::{self, Act, Expect, Host, IDS, On, leak, table_rows, totals};
 use uuv_fmu_tests::{
     CallbackMode, DISCARD, ERROR, Fmu, FmuState, Instance, InstantiateArgs, Log, OK, Status,
-    WARNING, controller, plant, status_name, sys,
+    WARNING, controller, plant, status_name, sys, thrusters,
 };
 
 #[path = "misuse/fmi2_calls.rs"]
@@ -29,30 +30,43 @@ mod fmi2_calls;
 mod fmi2_life;
 #[path = "misuse/fmi2_steps.rs"]
 mod fmi2_steps;
+#[path = "misuse/fmi2_thrusters.rs"]
+mod fmi2_thrusters;
 
 const H: f64 = 1e-3;
 
-fn fmus() -> &'static [Fmu; 2] {
-    static F: OnceLock<[Fmu; 2]> = OnceLock::new();
-    F.get_or_init(|| [Fmu::load(plant::ID), Fmu::load(controller::ID)])
+/// The FMUs of [`IDS`] (plant, controller, thrusters), loaded once.
+fn fmus() -> &'static [Fmu; IDS.len()] {
+    static F: OnceLock<[Fmu; IDS.len()]> = OnceLock::new();
+    F.get_or_init(|| IDS.map(Fmu::load))
 }
 
 fn is_plant(f: &Fmu) -> bool {
     f.id() == plant::ID
 }
 
-/// The other FMU of the pair.
+/// Another FMU than `f` (the next one of [`IDS`]).
 fn other(f: &Fmu) -> &'static Fmu {
-    &fmus()[usize::from(is_plant(f))]
+    &fmus()[misuse::next_of(f.id())]
 }
 
-/// (Reals, Integers, Booleans) of each FMU (value references are dense from 0).
+/// (Reals, Integers, Booleans) of `f`, counted in its model description (value references
+/// are dense from 0 per type, as tests/tests/model_description.rs checks).
 fn counts(f: &Fmu) -> (usize, usize, usize) {
-    if is_plant(f) {
-        (plant::N_REALS as usize, 0, 1)
-    } else {
-        (controller::N_REALS as usize, 3, 3)
+    let (mut r, mut n, mut b) = (0, 0, 0);
+    for v in f.description().get_model_variables() {
+        match v.elem {
+            ScalarVariableElement::Real(_) => r += 1,
+            ScalarVariableElement::Integer(_) => n += 1,
+            ScalarVariableElement::Boolean(_) => b += 1,
+            ref other => panic!(
+                "{}: `{}` is a {other:?}: the snapshot reads Reals, Integers and Booleans",
+                f.id(),
+                v.name
+            ),
+        }
     }
+    (r, n, b)
 }
 
 /// Every variable value, as bits, read through the C ABI (gets must be allowed).
@@ -239,7 +253,7 @@ impl Host for Fmi2 {
     type Args = InstantiateArgs;
     const INSTANTIATED: Start = Start::Instantiated;
 
-    fn fmus() -> &'static [Fmu; 2] {
+    fn fmus() -> &'static [Fmu; IDS.len()] {
         fmus()
     }
     fn id(f: &Fmu) -> &str {
@@ -321,7 +335,7 @@ fn instantiate(
 ) -> Case {
     Case {
         name,
-        on: On::Both,
+        on: On::All,
         function: "fmi2Instantiate",
         start: Start::Instantiated,
         act: Act::Instantiate(args),
@@ -331,7 +345,7 @@ fn instantiate(
     }
 }
 
-use On::{Both, Controller, Plant};
+use On::{All, Controller, Plant, PlantAndController, Thrusters};
 use Start::{Failed, Far, Init, Instantiated, Stepping, StopTime, Terminated, Tiny};
 
 /// `Check::Unchanged` of this battery (a plain constant: the closures of [`Custom`] need
@@ -411,13 +425,62 @@ fn resources(uri: &'static str) -> fn(&Fmu) -> InstantiateArgs {
     }
 }
 
+/// The value types of FMI 2.0 these FMUs have variables of.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Ty {
+    Real,
+    Integer,
+    Boolean,
+}
+
+/// `fmi2Get<ty>` of the first value reference after the variables of type `ty` of the FMU
+/// `on` names (counted in its model description): unknown.
+fn past_the_last(on: On, ty: Ty) -> Case {
+    let [k] = on.indices() else {
+        panic!("past_the_last: one FMU")
+    };
+    let (nr, ni, nb) = counts(&fmus()[*k]);
+    let n = match ty {
+        Ty::Real => nr,
+        Ty::Integer => ni,
+        Ty::Boolean => nb,
+    };
+    let act: fn(&Fmu, &Instance) -> Status = match ty {
+        Ty::Real => |f, i| i.get_real(&[counts(f).0 as u32], &mut [0.0]),
+        Ty::Integer => |f, i| i.get_integer(&[counts(f).1 as u32], &mut [0]),
+        Ty::Boolean => |f, i| i.get_boolean_raw(&[counts(f).2 as u32], &mut [0]),
+    };
+    let range = match n {
+        0 => format!("it has no {ty:?} variables"),
+        1 => format!("its one {ty:?} variable is vr 0"),
+        n => format!("{ty:?} vrs are 0..{}", n - 1),
+    };
+    case(
+        leak(format!(
+            "fmi2Get{ty:?} of vr {n} on the {} ({range})",
+            on.label()
+        )),
+        on,
+        leak(format!("fmi2Get{ty:?}")),
+        Stepping,
+        act,
+        ERROR,
+        leak(format!(
+            "fmi2Get{ty:?}: unknown {ty:?} value reference {n} (value references are per type"
+        )),
+        Unchanged,
+    )
+}
+
 // ---- the table --------------------------------------------------------------------------
 
-fn cases() -> Vec<Case> {
+/// The cases every FMU shares and the plant's and the controller's own; the thruster FMU's
+/// own (numbered after them, so that the numbers docs/FMI-CONFORMANCE.md cites stay).
+fn cases() -> (Vec<Case>, Vec<Case>) {
     let mut v = fmi2_calls::cases();
     v.extend(fmi2_steps::cases());
     v.extend(fmi2_life::cases());
-    v
+    (v, fmi2_thrusters::cases())
 }
 
 // ---- the documentation ------------------------------------------------------------------
@@ -426,18 +489,21 @@ fn cases() -> Vec<Case> {
 const NOT_APPLICABLE: &[(&str, &str, &str)] = &[(
     "setting a constant",
     "fmi2Set*",
-    "neither FMU declares a variable with variability=\"constant\". The layer rejects it \
+    "none of the FMUs declares a variable with variability=\"constant\". The layer rejects it \
      (`fmi2Error`, \"`g` (vr 7) is a constant (variability=\\\"constant\\\") and cannot be set\"), \
      tested through the C ABI with the toy model: fmi2-cs/tests/abi.rs \
      `constants_are_readable_and_never_settable`",
 )];
 
-fn markdown(rows: &[(usize, &Case, String)]) -> String {
+/// The documentation: `rows` of the cases every FMU shares and the plant's and the
+/// controller's own, then `thruster_rows` (numbered on).
+fn markdown(rows: &[(usize, &Case, String)], thruster_rows: &[(usize, &Case, String)]) -> String {
     let mut s = String::from(
         "# Misuse battery: what the FMUs answer\n\n\
          Generated by `tests/tests/misuse.rs` from the same table the test runs (regenerate with\n\
          `UPDATE_MISUSE_DOC=1 cargo test -p uuv-fmu-tests --test misuse`). Each case runs through\n\
-         the C ABI of the packaged .fmu files, on the FMU(s) named, starting from the state named.\n\
+         the C ABI of the packaged .fmu files, on the FMU(s) named (\"all\": the plant, the\n\
+         controller and the thrusters), starting from the state named.\n\
          The test asserts the exact result, a message to the host's logger with that status that\n\
          names the function and contains the message shown (from the first FMU; `{GUID}` stands\n\
          for a GUID), that no variable value (bit for bit) nor the time changed, and that the next\n\
@@ -467,7 +533,9 @@ fn markdown(rows: &[(usize, &Case, String)]) -> String {
          named in the message, logged once per distinct message) when `h` exceeds the stability\n\
          bound of its sampled law (docs/MODEL.md, \"Communication step bounds\") and takes the\n\
          step. A state the plant cannot represent (pitch beyond acos(1e-6), a body velocity\n\
-         beyond `nu_max`) is a discard.\n\n\
+         beyond `nu_max`) is a discard. The thrusters take any step (their first-order lag is\n\
+         solved exactly over it, so a step of 1e300 s settles on the command) and have no state\n\
+         they cannot represent: they never warn or discard.\n\n\
          ## Finite but absurd inputs\n\n\
          Inputs have no declared bounds beyond finiteness (and the pitch domain of the\n\
          controller's `eta[4]`): any finite value is accepted. Outputs are computed per value:\n\
@@ -475,27 +543,45 @@ fn markdown(rows: &[(usize, &Case, String)]) -> String {
          `tau` and `s` under `eta_dot = 1e308`) is refused when read (`fmi2Error` naming it and\n\
          why), while the outputs that do not depend on the input (`eta`, `nu`, `eta_dot`,\n\
          `tau_d`; `e`, `eta_d`) stay readable. A step from such inputs is discarded when the\n\
-         state would leave the model's domain (pitch, `nu_max`, overflow). No NaN or infinity\n\
-         is ever handed to the host.\n\n\
+         state would leave the model's domain (pitch, `nu_max`, overflow). The thrusters cut a\n\
+         command of any size to what their limits give (`tau_cmd = 1e308`: `alpha` about\n\
+         1e-306, every output finite); only with absurd limits (1e308 N) can their `power`\n\
+         overflow, and it is then refused when read while the thrusts stay readable. No NaN or\n\
+         infinity is ever handed to the host.\n\n\
          ## fmi2SetupExperiment\n\n\
          FMI 2.0 calls `fmi2SetupExperiment` after `fmi2Instantiate` and before\n\
          `fmi2EnterInitializationMode` (its calling sequence, section 4.2.4); `fmi2Reset`\n\
          returns to the instantiated state. `fmi2EnterInitializationMode` without it is refused\n\
          with `fmi2Error` (nothing changes; call `fmi2SetupExperiment`, then retry).\n\n\
-         ## The cases\n\n\
-         | # | Case | FMU | Function | From state | Result | Message (excerpt) |\n\
-         |---|------|-----|----------|------------|--------|-------------------|\n",
+         ## The cases\n\n",
     );
+    const HEAD: &str = "| # | Case | FMU | Function | From state | Result | Message (excerpt) |\n\
+                        |---|------|-----|----------|------------|--------|-------------------|\n";
+    s.push_str(HEAD);
     s.push_str(&table_rows(rows));
+    let first = thruster_rows.first().map_or(0, |r| r.0);
+    s.push_str(&format!(
+        "\n### The thruster FMU's own variables\n\n\
+         Besides the cases above marked \"all\", the thruster FMU refuses what is outside its\n\
+         parameters' declared ranges (`layout` 1 or 2, `thruster_failed` 0..8, limits > 0,\n\
+         `weights` in [1e-3, 1e3], `dead_band`, `tau_lag` and the power coefficients >= 0) and a\n\
+         non-finite command, when they are set; a failed thruster the layout does not have (the\n\
+         five-thruster layout with `thruster_failed` = 6..8) at `fmi2ExitInitializationMode`,\n\
+         which leaves the instance in initialization mode to correct it. Cases {first} on.\n\n\
+         {HEAD}{}",
+        table_rows(thruster_rows)
+    ));
     s.push_str("\nNot applicable:\n\n| Case | Function | Why |\n|------|----------|-----|\n");
     for (name, func, why) in NOT_APPLICABLE {
         s.push_str(&format!("| {name} | `{func}` | {} |\n", misuse::esc(why)));
     }
-    let (n, misuse, runs) = totals(rows);
+    let all: Vec<(usize, &Case, String)> = rows.iter().chain(thruster_rows).cloned().collect();
+    let (n, misuse, runs) = totals(&all);
     s.push_str(&format!(
         "\n{n} cases ({misuse} misuses answered with an error, warning, discard or NULL; {} valid calls \
-         hosts get wrong or rely on), {runs} runs over the two FMUs.\n",
+         hosts get wrong or rely on), {}.\n",
         n - misuse,
+        misuse::runs_over_the_fmus(runs),
     ));
     s
 }
@@ -505,16 +591,17 @@ const DOC_SECTION: &str = "misuse-fmi2";
 
 #[test]
 fn misuse_battery() {
-    let table = cases();
-    misuse::assert_unique_names(table.iter().map(|c| c.name));
+    let (table, thruster_table) = cases();
+    misuse::assert_unique_names(table.iter().chain(&thruster_table).map(|c| c.name));
     let misuse = table.iter().filter(|c| !c.expect.is_valid_call()).count();
     assert!(misuse >= 40, "only {misuse} misuse cases");
     let rows = misuse::run_all(&table, 1);
-    misuse::check_doc_section(DOC_SECTION, &markdown(&rows), "misuse");
+    let thruster_rows = misuse::run_all(&thruster_table, 1 + rows.len());
+    misuse::check_doc_section(DOC_SECTION, &markdown(&rows, &thruster_rows), "misuse");
 }
 
 #[test]
-fn both_fmus_declare_fmu_state_capabilities() {
+fn every_fmu_declares_fmu_state_capabilities() {
     for f in fmus() {
         let cs = f
             .description()

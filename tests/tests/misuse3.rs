@@ -20,10 +20,10 @@ use uuv_fmu_tests::fmi3::CoreVariables;
 use uuv_fmu_tests::status_name3;
 
 use uuv_fmu_tests::fmi3::{Fmu3, FmuState3, Instance3, Instantiate3Args, StepOut, VarType, sys};
-use uuv_fmu_tests::misuse::{self, Act, Expect, Host, On};
+use uuv_fmu_tests::misuse::{self, Act, Expect, Host, IDS, On, leak};
 use uuv_fmu_tests::{
     DISCARD, ERROR, FATAL, Log, OK, PANIC_ON_STEP_INSTANCE_NAME, Packaged, Status, WARNING,
-    controller, plant,
+    controller, plant, thrusters,
 };
 
 #[path = "misuse3/args.rs"]
@@ -40,6 +40,8 @@ mod raw;
 mod steps;
 #[path = "misuse3/table.rs"]
 mod table;
+#[path = "misuse3/thrusters.rs"]
+mod thrusters_cases;
 #[path = "misuse3/values.rs"]
 mod values;
 
@@ -47,35 +49,35 @@ const H: f64 = 1e-3;
 /// The start time of [`Start::Far`].
 const FAR_T: f64 = 2e6;
 
-/// The binaries users get: every case runs on them, but for the start [`Start::Fatal`].
-fn fmus() -> &'static [Fmu3; 2] {
-    static F: OnceLock<[Fmu3; 2]> = OnceLock::new();
-    F.get_or_init(|| [plant::ID, controller::ID].map(Fmu3::load))
+/// The FMUs of [`IDS`] (plant, controller, thrusters) as users get them: every case runs on
+/// them, but for the start [`Start::Fatal`].
+fn fmus() -> &'static [Fmu3; IDS.len()] {
+    static F: OnceLock<[Fmu3; IDS.len()]> = OnceLock::new();
+    F.get_or_init(|| IDS.map(Fmu3::load))
 }
 
 /// The test build of `f` (target/fmu-test/fmi3, with the test hook): [`Start::Fatal`]
 /// reaches Fatal through its panic-on-step instance, which the binaries users get do not have.
 fn test_build(f: &Fmu3) -> &'static Fmu3 {
-    static F: OnceLock<[Fmu3; 2]> = OnceLock::new();
-    let test = F
-        .get_or_init(|| [plant::ID, controller::ID].map(|id| Fmu3::load_path(&fmu3_test_path(id))));
-    &test[usize::from(!is_plant(f))]
+    static F: OnceLock<[Fmu3; IDS.len()]> = OnceLock::new();
+    let test = F.get_or_init(|| IDS.map(|id| Fmu3::load_path(&fmu3_test_path(id))));
+    &test[misuse::index_of(f.id())]
 }
 
 fn is_plant(f: &Fmu3) -> bool {
     f.id() == plant::ID
 }
 
-/// The other FMU of the pair.
+/// Another FMU than `f` (the next one of [`IDS`]).
 fn other(f: &Fmu3) -> &'static Fmu3 {
-    &fmus()[usize::from(is_plant(f))]
+    &fmus()[misuse::next_of(f.id())]
 }
 
 /// FMI 3.0 value references of the variables the cases use.
 mod vr {
     use super::VarType::{Boolean, Integer, Real};
     use uuv_fmu_tests::fmi3::VarType;
-    use uuv_fmu_tests::{controller as c, plant as p};
+    use uuv_fmu_tests::{controller as c, plant as p, thrusters as t};
 
     const fn f(v: u32) -> u32 {
         fmi3_cs::vrs::fmi3_vr(Real, v)
@@ -88,8 +90,8 @@ mod vr {
     }
     /// `time`.
     pub const TIME: u32 = fmi3_cs::vrs::TIME_VR;
-    /// The first Float64 variable of both FMUs is an input array of 5 (the plant's `tau`, the
-    /// controller's `eta`).
+    /// The first Float64 variable of every FMU is an input array of 5 (the plant's `tau`, the
+    /// controller's `eta`, the thrusters' `tau_cmd`), and the second an array of 5 too.
     pub const FIRST: u32 = f(0);
     pub const P_TAU: u32 = f(p::vr::TAU);
     pub const P_TAU_EXT: u32 = f(p::vr::TAU_EXT);
@@ -102,7 +104,6 @@ mod vr {
     pub const P_NU_0: u32 = f(p::vr::NU_0);
     pub const P_MAX_STEP: u32 = f(p::vr::MAX_STEP);
     pub const P_NU_MAX: u32 = f(p::vr::NU_MAX);
-    pub const P_N_REALS: u32 = f(p::N_REALS);
     pub const P_DISTURBANCE: u32 = b(p::vr::DISTURBANCE_ENABLED);
     pub const C_ETA: u32 = f(c::vr::ETA);
     pub const C_ETA_DOT: u32 = f(c::vr::ETA_DOT);
@@ -118,6 +119,21 @@ mod vr {
     pub const C_MODE: u32 = i(c::vr::MODE);
     pub const C_RHO2: u32 = i(c::vr::RHO2_SOURCE);
     pub const C_SATURATION: u32 = b(c::vr::SATURATION_ENABLED);
+    pub const T_TAU_CMD: u32 = f(t::vr::TAU_CMD);
+    pub const T_TAU: u32 = f(t::vr::TAU);
+    pub const T_THRUST: u32 = f(t::vr::THRUST);
+    pub const T_POWER: u32 = f(t::vr::POWER);
+    pub const T_ALPHA: u32 = f(t::vr::ALPHA);
+    pub const T_ROLL: u32 = f(t::vr::ROLL_MOMENT);
+    pub const T_FORWARD_MAX: u32 = f(t::vr::FORWARD_MAX);
+    pub const T_REVERSE_MAX: u32 = f(t::vr::REVERSE_MAX);
+    pub const T_WEIGHTS: u32 = f(t::vr::WEIGHTS);
+    pub const T_DEAD_BAND: u32 = f(t::vr::DEAD_BAND);
+    pub const T_TAU_LAG: u32 = f(t::vr::TAU_LAG);
+    pub const T_POWER_FORWARD: u32 = f(t::vr::POWER_FORWARD);
+    pub const T_POWER_REVERSE: u32 = f(t::vr::POWER_REVERSE);
+    pub const T_LAYOUT: u32 = i(t::vr::LAYOUT);
+    pub const T_FAILED: u32 = i(t::vr::THRUSTER_FAILED);
     /// The first value reference of each type's block.
     pub const INT32: u32 = i(0);
     pub const BOOLEAN: u32 = b(0);
@@ -394,7 +410,7 @@ impl Host for Fmi3 {
     type Args = Instantiate3Args;
     const INSTANTIATED: Start = Start::Instantiated;
 
-    fn fmus() -> &'static [Fmu3; 2] {
+    fn fmus() -> &'static [Fmu3; IDS.len()] {
         fmus()
     }
     fn id(f: &Fmu3) -> &str {
@@ -485,7 +501,7 @@ fn instantiate(
 ) -> Case {
     Case {
         name,
-        on: On::Both,
+        on: On::All,
         function: "fmi3InstantiateCoSimulation",
         start: Start::Instantiated,
         act: Act::Instantiate(args),
@@ -495,7 +511,7 @@ fn instantiate(
     }
 }
 
-use On::{Both, Controller, Plant};
+use On::{All, Controller, Plant, PlantAndController, Thrusters};
 use Start::{
     Discarded as AfterDiscard, Failed, Far, Init, Instantiated, LoggingOn, Stepping, StopTime,
     Terminated, Tiny,
@@ -563,6 +579,50 @@ fn refused_step(i: &Instance3, t: f64, h: f64, t_i: f64) -> Status {
     s
 }
 
+/// `fmi3Get<type>` of the value reference just after the values of type `t` of the FMU `on`
+/// names (counted in its model description, arrays with all their elements): it names
+/// nothing.
+fn past_the_last(on: On, t: VarType) -> Case {
+    let [k] = on.indices() else {
+        panic!("past_the_last: one FMU")
+    };
+    let n = fmus()[*k].value_count(t) as u32;
+    let (first, end) = (fmi3_cs::vrs::fmi3_vr(t, 0), fmi3_cs::vrs::fmi3_vr(t, n));
+    let ty = fmi3_cs::vrs::type_name(t);
+    let act: fn(&Fmu3, &Instance3) -> Status = match t {
+        VarType::Real => |f, i| i.get_float64(&[past(f, VarType::Real)], &mut [0.0]),
+        VarType::Integer => |f, i| i.get_int32(&[past(f, VarType::Integer)], &mut [0]),
+        VarType::Boolean => |f, i| i.get_boolean(&[past(f, VarType::Boolean)], &mut [false]),
+        VarType::String => unreachable!("no String variables"),
+    };
+    let range = match n {
+        0 => format!("it has no {ty} variables"),
+        1 => format!("its one {ty} variable is vr {first}"),
+        _ => format!("its {ty} values take vrs {first}..{}", end - 1),
+    };
+    case(
+        leak(format!(
+            "fmi3Get{ty} of vr {end} on the {} ({range})",
+            on.label()
+        )),
+        on,
+        leak(format!("fmi3Get{ty}")),
+        Stepping,
+        act,
+        ERROR,
+        leak(format!(
+            "fmi3Get{ty}: value reference {end} is not {} {ty} variable: no variable has it",
+            if ty.starts_with("Int") { "an" } else { "a" }
+        )),
+        Unchanged,
+    )
+}
+
+/// The value reference just after the values of type `t` of `f`.
+fn past(f: &Fmu3, t: VarType) -> u32 {
+    fmi3_cs::vrs::fmi3_vr(t, f.value_count(t) as u32)
+}
+
 // ---- the table and the documentation ----------------------------------------------------
 
 /// The hand-written cases, in sections: (title, cases).
@@ -573,6 +633,7 @@ fn sections() -> Vec<(&'static str, Vec<Case>)> {
         ("Steps and the experiment", steps::cases()),
         ("FMU state and discards", life::cases()),
         ("Logging, reset, instantiation", logging::cases()),
+        ("The thruster FMU's own variables", thrusters_cases::cases()),
     ]
 }
 

@@ -6,9 +6,10 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
+use fmi::fmi2::schema::ScalarVariableElement;
 use uuv_fmu_tests::{
     CallbackMode, DISCARD, ERROR, FATAL, Fmu, FmuState, Instance, OK, PANIC_ON_STEP_INSTANCE_NAME,
-    WARNING, plant, status_name, sys,
+    WARNING, status_name, sys,
 };
 
 use super::{CASE_LEN, CURRENT_CASE, Rng, mix};
@@ -754,7 +755,12 @@ pub(super) fn fuzz_fmu(
     hooks: bool,
 ) -> u64 {
     let trace = std::env::var_os("UUV_FUZZ_TRACE").is_some_and(|v| v != "0");
-    let n_real = if fmu.id() == plant::ID { 69 } else { 120 };
+    // the Real variables of the model description (dense from 0)
+    let n_real = fmu
+        .description()
+        .get_model_variables()
+        .filter(|v| matches!(v.elem, ScalarVariableElement::Real(_)))
+        .count() as u32;
     let (mut made, mut ok, mut ok_steps) = (0, 0, 0);
     let mut k = 0u64;
     while made < calls {

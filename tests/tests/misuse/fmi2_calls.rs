@@ -8,7 +8,7 @@ pub(crate) fn cases() -> Vec<Case> {
         // -- the state machine --
         case(
             "fmi2DoStep before initialization",
-            Both,
+            All,
             "fmi2DoStep",
             Instantiated,
             |_, i| i.do_step(0.0, H),
@@ -18,7 +18,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2GetReal before initialization mode",
-            Both,
+            All,
             "fmi2GetReal",
             Instantiated,
             |_, i| i.get_real(&[0], &mut [0.0]),
@@ -28,7 +28,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2ExitInitializationMode without entering it",
-            Both,
+            All,
             "fmi2ExitInitializationMode",
             Instantiated,
             |_, i| i.exit_init(),
@@ -38,7 +38,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2Terminate before initialization",
-            Both,
+            All,
             "fmi2Terminate",
             Instantiated,
             |_, i| i.terminate(),
@@ -48,7 +48,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2EnterInitializationMode twice",
-            Both,
+            All,
             "fmi2EnterInitializationMode",
             Init,
             |_, i| i.enter_initialization_mode(),
@@ -58,7 +58,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2SetupExperiment in initialization mode",
-            Both,
+            All,
             "fmi2SetupExperiment",
             Init,
             |_, i| i.setup_experiment(5.0, None),
@@ -68,7 +68,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2DoStep in initialization mode",
-            Both,
+            All,
             "fmi2DoStep",
             Init,
             |_, i| i.do_step(0.0, H),
@@ -78,7 +78,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2GetRealStatus in initialization mode",
-            Both,
+            All,
             "fmi2GetRealStatus",
             Init,
             |_, i| {
@@ -91,7 +91,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2SetupExperiment after initialization",
-            Both,
+            All,
             "fmi2SetupExperiment",
             Stepping,
             |_, i| i.setup_experiment(0.0, None),
@@ -101,7 +101,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2ExitInitializationMode after initialization",
-            Both,
+            All,
             "fmi2ExitInitializationMode",
             Stepping,
             |_, i| i.exit_init(),
@@ -111,7 +111,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2CancelStep with no pending step",
-            Both,
+            All,
             "fmi2CancelStep",
             Stepping,
             |_, i| i.cancel_step(),
@@ -121,7 +121,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2DoStep after fmi2Terminate",
-            Both,
+            All,
             "fmi2DoStep",
             Terminated,
             |_, i| i.do_step(2.0 * H, H),
@@ -131,7 +131,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2SetReal of an input after fmi2Terminate",
-            Both,
+            All,
             "fmi2SetReal",
             Terminated,
             |_, i| i.set_real(&[0], &[0.25]),
@@ -167,7 +167,7 @@ pub(crate) fn cases() -> Vec<Case> {
         // -- NULL arguments --
         case(
             "NULL component (fmi2DoStep)",
-            Both,
+            All,
             "fmi2DoStep",
             Stepping,
             // SAFETY: a NULL component is part of the contract the FMU must survive.
@@ -178,7 +178,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "NULL component (fmi2SetReal)",
-            Both,
+            All,
             "fmi2SetReal",
             Stepping,
             // SAFETY: as above; the arrays are valid.
@@ -192,7 +192,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "NULL component (fmi2GetFMUstate)",
-            Both,
+            All,
             "fmi2GetFMUstate",
             Stepping,
             |_, i| {
@@ -208,7 +208,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2GetReal with vr = NULL, nvr = 1",
-            Both,
+            All,
             "fmi2GetReal",
             Stepping,
             // SAFETY: the FMU must check the NULL array before reading it.
@@ -222,7 +222,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2SetReal with value = NULL, nvr = 1",
-            Both,
+            All,
             "fmi2SetReal",
             Stepping,
             // SAFETY: as above.
@@ -236,7 +236,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2GetBoolean with value = NULL, nvr = 1",
-            Both,
+            All,
             "fmi2GetBoolean",
             Stepping,
             // SAFETY: as above.
@@ -250,7 +250,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2SetDebugLogging with categories = NULL, nCategories = 2",
-            Both,
+            All,
             "fmi2SetDebugLogging",
             Stepping,
             // SAFETY: as above.
@@ -264,7 +264,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2SetFMUstate(NULL)",
-            Both,
+            All,
             "fmi2SetFMUstate",
             Stepping,
             |_, i| i.set_fmu_state(FmuState::NULL),
@@ -274,7 +274,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2GetFMUstate with FMUstate* = NULL",
-            Both,
+            All,
             "fmi2GetFMUstate",
             Stepping,
             // SAFETY: the FMU must check the NULL out pointer.
@@ -285,7 +285,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2SerializedFMUstateSize with size = NULL",
-            Both,
+            All,
             "fmi2SerializedFMUstateSize",
             Stepping,
             |_, i| {
@@ -305,7 +305,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2GetRealStatus with value = NULL",
-            Both,
+            All,
             "fmi2GetRealStatus",
             Stepping,
             // SAFETY: the FMU must check the NULL out pointer.
@@ -323,7 +323,7 @@ pub(crate) fn cases() -> Vec<Case> {
         // -- value references --
         case(
             "fmi2GetReal of an unknown value reference",
-            Both,
+            All,
             "fmi2GetReal",
             Stepping,
             |_, i| i.get_real(&[10_000], &mut [0.0]),
@@ -333,7 +333,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2SetReal of a valid and an unknown vr (nothing is written)",
-            Both,
+            All,
             "fmi2SetReal",
             Init,
             |_, i| i.set_real(&[0, 10_000], &[0.5, 1.0]),
@@ -341,29 +341,11 @@ pub(crate) fn cases() -> Vec<Case> {
             "fmi2SetReal: unknown Real value reference 10000",
             Unchanged,
         ),
-        case(
-            "fmi2GetInteger on the plant (it has no Integer variables)",
-            Plant,
-            "fmi2GetInteger",
-            Stepping,
-            |_, i| i.get_integer(&[0], &mut [0]),
-            ERROR,
-            "fmi2GetInteger: unknown Integer value reference 0",
-            Unchanged,
-        ),
-        case(
-            "fmi2GetInteger of vr 3 (Integer vrs are 0..2)",
-            Controller,
-            "fmi2GetInteger",
-            Stepping,
-            |_, i| i.get_integer(&[3], &mut [0]),
-            ERROR,
-            "fmi2GetInteger: unknown Integer value reference 3",
-            Unchanged,
-        ),
+        past_the_last(Plant, Ty::Integer),
+        past_the_last(Controller, Ty::Integer),
         case(
             "fmi2SetBoolean with a Real variable's vr (57)",
-            Both,
+            PlantAndController,
             "fmi2SetBoolean",
             Init,
             |_, i| i.set_boolean_raw(&[57], &[1]),
@@ -373,7 +355,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2GetString (no String variables)",
-            Both,
+            All,
             "fmi2GetString",
             Stepping,
             |_, i| i.get_string(&[0]).0,
@@ -383,7 +365,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2SetString (no String variables)",
-            Both,
+            All,
             "fmi2SetString",
             Init,
             |_, i| i.set_string(&[0], &["x"]),

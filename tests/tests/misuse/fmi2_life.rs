@@ -144,7 +144,7 @@ pub(crate) fn cases() -> Vec<Case> {
         // -- logging, reset --
         case(
             "fmi2SetDebugLogging with an unknown category",
-            Both,
+            All,
             "fmi2SetDebugLogging",
             Stepping,
             |_, i| i.set_debug_logging(true, &["logEvents", "logNope"]),
@@ -159,7 +159,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2SetDebugLogging(on, nCategories = 0) switches every category on",
-            Both,
+            All,
             "fmi2SetDebugLogging",
             Stepping,
             |_, i| i.set_debug_logging(true, &[]),
@@ -180,7 +180,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2SetDebugLogging(on, [logEvents]) before initialization",
-            Both,
+            All,
             "fmi2SetDebugLogging",
             Instantiated,
             |_, i| i.set_debug_logging(true, &["logEvents"]),
@@ -198,7 +198,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2Reset in the middle of a run",
-            Both,
+            All,
             "fmi2Reset",
             Stepping,
             |_, i| i.reset(),
@@ -250,7 +250,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2SetReal with nvr = 0 and NULL arrays",
-            Both,
+            All,
             "fmi2SetReal",
             Stepping,
             // SAFETY: nvr = 0: the FMU must not touch the (NULL) arrays.

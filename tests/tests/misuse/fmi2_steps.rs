@@ -8,7 +8,7 @@ pub(crate) fn cases() -> Vec<Case> {
         // -- fmi2SetupExperiment and fmi2DoStep arguments --
         case(
             "fmi2SetupExperiment with stopTime < startTime",
-            Both,
+            All,
             "fmi2SetupExperiment",
             Instantiated,
             |_, i| i.setup_experiment(1.0, Some(0.5)),
@@ -18,7 +18,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2SetupExperiment with startTime = NaN",
-            Both,
+            All,
             "fmi2SetupExperiment",
             Instantiated,
             |_, i| i.setup_experiment(f64::NAN, None),
@@ -28,7 +28,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2DoStep with h = 0",
-            Both,
+            All,
             "fmi2DoStep",
             Stepping,
             |_, i| i.do_step(2.0 * H, 0.0),
@@ -38,7 +38,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2DoStep with h < 0",
-            Both,
+            All,
             "fmi2DoStep",
             Stepping,
             |_, i| i.do_step(2.0 * H, -H),
@@ -48,7 +48,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2DoStep with h = NaN",
-            Both,
+            All,
             "fmi2DoStep",
             Stepping,
             |_, i| i.do_step(2.0 * H, f64::NAN),
@@ -58,7 +58,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2DoStep at a communication point ahead of the instance time",
-            Both,
+            All,
             "fmi2DoStep",
             Stepping,
             |_, i| i.do_step(0.5, H),
@@ -68,7 +68,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2DoStep repeating the last communication point",
-            Both,
+            All,
             "fmi2DoStep",
             Stepping,
             |_, i| i.do_step(H, H),
@@ -78,7 +78,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2DoStep(0, 1e-12) a second time (repeats t = 0 after a tiny step)",
-            Both,
+            All,
             "fmi2DoStep",
             Tiny,
             |_, i| i.do_step(0.0, 1e-12),
@@ -88,7 +88,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2DoStep 1 ms back at t = 2e6 s",
-            Both,
+            All,
             "fmi2DoStep",
             Far,
             |_, i| i.do_step(FAR_T + 1e-3 - 1e-3, H),
@@ -98,7 +98,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2DoStep with t + h == t (h = 1e-12 at t = 2e6 s)",
-            Both,
+            All,
             "fmi2DoStep",
             Far,
             |_, i| i.do_step(FAR_T + 1e-3, 1e-12),
@@ -108,7 +108,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2DoStep at t = 2e6 s with two ulps of host round-off (tolerated)",
-            Both,
+            All,
             "fmi2DoStep",
             Far,
             |_, i| i.do_step(f64::from_bits((FAR_T + 1e-3).to_bits() + 2), H),
@@ -143,7 +143,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2EnterInitializationMode without fmi2SetupExperiment",
-            Both,
+            All,
             "fmi2EnterInitializationMode",
             Instantiated,
             |_, i| i.enter_initialization_mode(),
@@ -153,7 +153,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2DoStep past the declared stopTime",
-            Both,
+            All,
             "fmi2DoStep",
             StopTime,
             |_, i| i.do_step(0.0, 2.0),
@@ -214,7 +214,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2DoStep at a communication point with host round-off (tolerated)",
-            Both,
+            All,
             "fmi2DoStep",
             Stepping,
             |_, i| i.do_step(2.0 * H * (1.0 + 4.0 * f64::EPSILON), H),
@@ -230,7 +230,7 @@ pub(crate) fn cases() -> Vec<Case> {
         // -- status functions --
         case(
             "fmi2GetStatus(fmi2DoStepStatus) with no pending step",
-            Both,
+            All,
             "fmi2GetStatus",
             Stepping,
             |_, i| i.get_status(sys::fmi2StatusKind_fmi2DoStepStatus).0,
@@ -240,7 +240,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2GetStringStatus(fmi2PendingStatus) with no pending step",
-            Both,
+            All,
             "fmi2GetStringStatus",
             Stepping,
             |_, i| {
@@ -260,7 +260,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2GetIntegerStatus (no Integer status kind exists)",
-            Both,
+            All,
             "fmi2GetIntegerStatus",
             Stepping,
             |_, i| {
@@ -273,7 +273,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2GetRealStatus(fmi2Terminated) (a Boolean kind)",
-            Both,
+            All,
             "fmi2GetRealStatus",
             Stepping,
             |_, i| i.get_real_status(sys::fmi2StatusKind_fmi2Terminated).0,
@@ -283,7 +283,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2GetBooleanStatus(fmi2LastSuccessfulTime) (a Real kind)",
-            Both,
+            All,
             "fmi2GetBooleanStatus",
             Stepping,
             |_, i| {
@@ -320,7 +320,7 @@ pub(crate) fn cases() -> Vec<Case> {
         // -- unsupported optional functions --
         case(
             "fmi2GetDirectionalDerivative (not provided)",
-            Both,
+            All,
             "fmi2GetDirectionalDerivative",
             Stepping,
             |_, i| {
@@ -344,7 +344,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2SetRealInputDerivatives (cannot interpolate inputs)",
-            Both,
+            All,
             "fmi2SetRealInputDerivatives",
             Stepping,
             |_, i| {
@@ -365,7 +365,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2GetRealOutputDerivatives (maxOutputDerivativeOrder = 0)",
-            Both,
+            All,
             "fmi2GetRealOutputDerivatives",
             Stepping,
             |_, i| {
@@ -388,7 +388,7 @@ pub(crate) fn cases() -> Vec<Case> {
         // -- FMU state blobs --
         case(
             "fmi2DeSerializeFMUstate of a truncated blob",
-            Both,
+            All,
             "fmi2DeSerializeFMUstate",
             Stepping,
             |_, i| {
@@ -401,7 +401,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2DeSerializeFMUstate of a blob with one corrupted payload byte",
-            Both,
+            All,
             "fmi2DeSerializeFMUstate",
             Stepping,
             |_, i| {
@@ -416,7 +416,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2DeSerializeFMUstate of the other FMU's state",
-            Both,
+            All,
             "fmi2DeSerializeFMUstate",
             Stepping,
             |f, i| {
@@ -429,7 +429,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2DeSerializeFMUstate of another format version",
-            Both,
+            All,
             "fmi2DeSerializeFMUstate",
             Stepping,
             |_, i| {
@@ -443,7 +443,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2DeSerializeFMUstate of bytes that are no FMU state",
-            Both,
+            All,
             "fmi2DeSerializeFMUstate",
             Stepping,
             |_, i| deserialize(i, b"<xml>not a state</xml>"),
@@ -453,7 +453,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2SerializeFMUstate into a too small buffer",
-            Both,
+            All,
             "fmi2SerializeFMUstate",
             Stepping,
             |_, i| {

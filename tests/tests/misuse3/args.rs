@@ -17,7 +17,7 @@ pub(crate) fn cases() -> Vec<Case> {
         // -- NULL arrays with non-zero counts --
         case(
             "fmi3GetFloat64 with valueReferences = NULL, nValueReferences = 1",
-            Both,
+            All,
             "fmi3GetFloat64",
             Stepping,
             // SAFETY: the FMU must check the NULL array before reading it.
@@ -32,7 +32,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3GetFloat64 with values = NULL, nValues = 5",
-            Both,
+            All,
             "fmi3GetFloat64",
             Stepping,
             // SAFETY: as above.
@@ -51,7 +51,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3SetFloat64 with values = NULL, nValues = 5",
-            Both,
+            All,
             "fmi3SetFloat64",
             Stepping,
             // SAFETY: as above.
@@ -81,7 +81,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3GetBoolean with values = NULL, nValues = 1",
-            Both,
+            All,
             "fmi3GetBoolean",
             Stepping,
             // SAFETY: as above.
@@ -100,7 +100,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3SetString with values = NULL, nValues = 1",
-            Both,
+            All,
             "fmi3SetString",
             Init,
             // SAFETY: as above.
@@ -115,7 +115,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3GetFloat32 with valueReferences = NULL, nValueReferences = 1",
-            Both,
+            All,
             "fmi3GetFloat32",
             Stepping,
             // SAFETY: as above.
@@ -130,7 +130,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3SetDebugLogging with categories = NULL, nCategories = 2",
-            Both,
+            All,
             "fmi3SetDebugLogging",
             Stepping,
             // SAFETY: as above.
@@ -145,7 +145,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3SetDebugLogging with a NULL category name",
-            Both,
+            All,
             "fmi3SetDebugLogging",
             Stepping,
             // SAFETY: as above: two entries, the second NULL.
@@ -166,7 +166,7 @@ pub(crate) fn cases() -> Vec<Case> {
         // -- NULL FMU-state arguments --
         case(
             "fmi3SetFMUState(NULL)",
-            Both,
+            All,
             "fmi3SetFMUState",
             Stepping,
             |_, i| i.set_fmu_state(&FmuState3::default()),
@@ -176,7 +176,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3GetFMUState with FMUState* = NULL",
-            Both,
+            All,
             "fmi3GetFMUState",
             Stepping,
             // SAFETY: the FMU must check the NULL out pointer.
@@ -187,7 +187,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3SerializedFMUStateSize with size = NULL",
-            Both,
+            All,
             "fmi3SerializedFMUStateSize",
             Stepping,
             |_, i| {
@@ -208,7 +208,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3SerializeFMUState into serializedState = NULL, size = 100",
-            Both,
+            All,
             "fmi3SerializeFMUState",
             Stepping,
             |_, i| {
@@ -229,7 +229,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3DeserializeFMUState of serializedState = NULL, size = 10",
-            Both,
+            All,
             "fmi3DeserializeFMUState",
             Stepping,
             |_, i| {
@@ -249,7 +249,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3DeserializeFMUState with FMUState* = NULL",
-            Both,
+            All,
             "fmi3DeserializeFMUState",
             Stepping,
             |_, i| {
@@ -270,7 +270,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3FreeFMUState with FMUState* = NULL (ignored, FMI 3.0 2.2.6.4)",
-            Both,
+            All,
             "fmi3FreeFMUState",
             Stepping,
             // SAFETY: "If a null pointer is provided, the call is ignored".
@@ -281,7 +281,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3FreeFMUState of *FMUState = NULL (ignored)",
-            Both,
+            All,
             "fmi3FreeFMUState",
             Terminated,
             |_, i| i.free_fmu_state(&mut FmuState3::default()),
@@ -292,7 +292,7 @@ pub(crate) fn cases() -> Vec<Case> {
         // -- NULL out-arguments of fmi3DoStep --
         case(
             "fmi3DoStep with eventHandlingNeeded = NULL",
-            Both,
+            All,
             "fmi3DoStep",
             Stepping,
             |_, i| {
@@ -317,7 +317,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3DoStep with lastSuccessfulTime = NULL",
-            Both,
+            All,
             "fmi3DoStep",
             Stepping,
             |_, i| {
@@ -342,7 +342,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3DoStep with all four out-arguments NULL",
-            Both,
+            All,
             "fmi3DoStep",
             Stepping,
             // SAFETY: as above.

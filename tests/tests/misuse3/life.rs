@@ -7,9 +7,8 @@ use uuv_fmu_tests::{Fmu, FmuState};
 
 /// The FMI 2.0 FMU of the same model (for blobs of the other version).
 fn fmi2(f: &Fmu3) -> &'static Fmu {
-    static F: OnceLock<[Fmu; 2]> = OnceLock::new();
-    let [p, c] = F.get_or_init(|| [Fmu::load(plant::ID), Fmu::load(controller::ID)]);
-    if is_plant(f) { p } else { c }
+    static F: OnceLock<[Fmu; IDS.len()]> = OnceLock::new();
+    &F.get_or_init(|| IDS.map(Fmu::load))[misuse::index_of(f.id())]
 }
 
 /// After the discard of [`drive_to_discard`]: outputs are finite, at the last good step, and
@@ -40,7 +39,7 @@ pub(crate) fn cases() -> Vec<Case> {
         // -- FMU-state blobs --
         case(
             "fmi3DeserializeFMUState of a truncated blob",
-            Both,
+            All,
             "fmi3DeserializeFMUState",
             Stepping,
             |_, i| {
@@ -53,7 +52,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3DeserializeFMUState of a blob cut inside the instantiation token",
-            Both,
+            All,
             "fmi3DeserializeFMUState",
             Stepping,
             |_, i| deserialize(i, &blob(i)[..20]),
@@ -63,7 +62,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3DeserializeFMUState of 0 bytes",
-            Both,
+            All,
             "fmi3DeserializeFMUState",
             Stepping,
             |_, i| deserialize(i, &[]),
@@ -73,7 +72,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3DeserializeFMUState of a blob with one corrupted payload byte",
-            Both,
+            All,
             "fmi3DeserializeFMUState",
             Stepping,
             |_, i| {
@@ -88,7 +87,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3DeserializeFMUState of a blob with a trailing byte",
-            Both,
+            All,
             "fmi3DeserializeFMUState",
             Stepping,
             |_, i| {
@@ -101,8 +100,8 @@ pub(crate) fn cases() -> Vec<Case> {
             Unchanged,
         ),
         case(
-            "fmi3DeserializeFMUState of the other FMU's state (plant <-> controller)",
-            Both,
+            "fmi3DeserializeFMUState of another FMU's state (plant -> controller -> thrusters -> plant)",
+            All,
             "fmi3DeserializeFMUState",
             Stepping,
             |f, i| {
@@ -115,7 +114,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3DeserializeFMUState of another format version",
-            Both,
+            All,
             "fmi3DeserializeFMUState",
             Stepping,
             |_, i| {
@@ -129,7 +128,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3DeserializeFMUState of bytes that are no FMU state",
-            Both,
+            All,
             "fmi3DeserializeFMUState",
             Stepping,
             |_, i| deserialize(i, b"<xml>not a state</xml>"),
@@ -139,7 +138,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3DeserializeFMUState of the same FMU's FMI 2.0 state",
-            Both,
+            All,
             "fmi3DeserializeFMUState",
             Stepping,
             |f, i| {
@@ -157,7 +156,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi2DeSerializeFMUstate of this FMU's FMI 3.0 state (the FMI 2.0 harness)",
-            Both,
+            All,
             "fmi2DeSerializeFMUstate",
             Stepping,
             |f, i| {
@@ -177,7 +176,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3SerializeFMUState into a too small buffer",
-            Both,
+            All,
             "fmi3SerializeFMUState",
             Stepping,
             |_, i| {
@@ -202,7 +201,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3DeserializeFMUState into a held state (updated in place, valid)",
-            Both,
+            All,
             "fmi3DeserializeFMUState",
             Stepping,
             |_, i| {
@@ -222,7 +221,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3SetFMUState of a step-mode state after fmi3Terminate (back to step mode, valid)",
-            Both,
+            All,
             "fmi3SetFMUState",
             Stepping,
             |_, i| {

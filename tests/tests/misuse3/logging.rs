@@ -50,7 +50,7 @@ pub(crate) fn cases() -> Vec<Case> {
         // -- the logging rule: errors and fatals always, the rest as switched on --
         case(
             "fmi3SetDebugLogging with an unknown category",
-            Both,
+            All,
             "fmi3SetDebugLogging",
             Stepping,
             |_, i| i.set_debug_logging(true, &["logEvents", "logNope"]),
@@ -64,7 +64,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3SetDebugLogging with a category containing # (doubled: FMI 3.0's escape)",
-            Both,
+            All,
             "fmi3SetDebugLogging",
             Stepping,
             |_, i| i.set_debug_logging(true, &["log#1#"]),
@@ -74,7 +74,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3SetDebugLogging(on, nCategories = 0) switches every category on",
-            Both,
+            All,
             "fmi3SetDebugLogging",
             Stepping,
             |_, i| i.set_debug_logging(true, &[]),
@@ -95,7 +95,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3SetDebugLogging(on, [logEvents]) before initialization",
-            Both,
+            All,
             "fmi3SetDebugLogging",
             Instantiated,
             |_, i| i.set_debug_logging(true, &["logEvents"]),
@@ -113,7 +113,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "an error with every category off (fmi3SetDebugLogging(off)) still reaches the logger",
-            Both,
+            All,
             "fmi3GetFloat64",
             Stepping,
             |_, i| {
@@ -126,7 +126,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "an error with logStatusError switched off still reaches the logger",
-            Both,
+            All,
             "fmi3SetFloat64",
             LoggingOn,
             |_, i| {
@@ -152,7 +152,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "a panic inside fmi3DoStep: fmi3Fatal, logged with loggingOn = false",
-            Both,
+            All,
             "fmi3DoStep",
             Stepping,
             |f, i| {
@@ -169,7 +169,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "the binaries users get have no test hook: the panic-on-step name is a name",
-            Both,
+            All,
             "fmi3DoStep",
             Stepping,
             |f, i| {
@@ -187,7 +187,7 @@ pub(crate) fn cases() -> Vec<Case> {
         // -- reset --
         case(
             "fmi3Reset in the middle of a run",
-            Both,
+            All,
             "fmi3Reset",
             Stepping,
             |_, i| i.reset(),
@@ -217,7 +217,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3Reset in the error state (valid: the way out besides fmi3SetFMUState)",
-            Both,
+            All,
             "fmi3Reset",
             Failed,
             |_, i| i.reset(),
@@ -349,7 +349,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "misuse of an instance with a NULL logMessage (refused, nothing logged, no crash)",
-            Both,
+            All,
             "fmi3SetFloat64",
             Stepping,
             |f, _| {
@@ -369,7 +369,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3InstantiateModelExchange returns NULL (logged as an error)",
-            Both,
+            All,
             "fmi3InstantiateModelExchange",
             Stepping,
             |_, i| instantiate_other(i, true, true),
@@ -379,7 +379,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3InstantiateScheduledExecution returns NULL (logged as an error)",
-            Both,
+            All,
             "fmi3InstantiateScheduledExecution",
             Stepping,
             |_, i| instantiate_other(i, false, true),
@@ -389,7 +389,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3InstantiateModelExchange with a NULL logMessage returns NULL (nothing logged)",
-            Both,
+            All,
             "fmi3InstantiateModelExchange",
             Stepping,
             |_, i| instantiate_other(i, true, false),
@@ -399,7 +399,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3GetVersion (valid: \"3.0\")",
-            Both,
+            All,
             "fmi3GetVersion",
             Instantiated,
             |_, i| {

@@ -18,7 +18,7 @@ pub(crate) fn cases() -> Vec<Case> {
         // -- the experiment --
         case(
             "fmi3EnterInitializationMode with stopTime < startTime",
-            Both,
+            All,
             "fmi3EnterInitializationMode",
             Instantiated,
             |_, i| i.enter_init(1.0, Some(0.5)),
@@ -28,7 +28,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3EnterInitializationMode with stopTime = startTime",
-            Both,
+            All,
             "fmi3EnterInitializationMode",
             Instantiated,
             |_, i| i.enter_init(1.0, Some(1.0)),
@@ -38,7 +38,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3EnterInitializationMode with startTime = NaN",
-            Both,
+            All,
             "fmi3EnterInitializationMode",
             Instantiated,
             |_, i| i.enter_init(f64::NAN, None),
@@ -48,7 +48,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3EnterInitializationMode with stopTimeDefined and stopTime = +inf",
-            Both,
+            All,
             "fmi3EnterInitializationMode",
             Instantiated,
             |_, i| i.enter_init(0.0, Some(f64::INFINITY)),
@@ -58,7 +58,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3EnterInitializationMode: stopTime = NaN without stopTimeDefined (meaningless, ignored)",
-            Both,
+            All,
             "fmi3EnterInitializationMode",
             Instantiated,
             // SAFETY: plain values.
@@ -78,7 +78,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3EnterInitializationMode with toleranceDefined and tolerance = -1 (ignored: a CS FMU may)",
-            Both,
+            All,
             "fmi3EnterInitializationMode",
             Instantiated,
             // SAFETY: plain values.
@@ -99,7 +99,7 @@ pub(crate) fn cases() -> Vec<Case> {
         // -- fmi3DoStep's arguments --
         case(
             "fmi3DoStep with h = 0 (out-arguments: no step, the instance time)",
-            Both,
+            All,
             "fmi3DoStep",
             Stepping,
             |_, i| refused_step(i, 2.0 * H, 0.0, 2.0 * H),
@@ -109,7 +109,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3DoStep with h < 0",
-            Both,
+            All,
             "fmi3DoStep",
             Stepping,
             |_, i| refused_step(i, 2.0 * H, -H, 2.0 * H),
@@ -119,7 +119,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3DoStep with h = NaN",
-            Both,
+            All,
             "fmi3DoStep",
             Stepping,
             |_, i| refused_step(i, 2.0 * H, f64::NAN, 2.0 * H),
@@ -129,7 +129,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3DoStep with h = +inf",
-            Both,
+            All,
             "fmi3DoStep",
             Stepping,
             |_, i| refused_step(i, 2.0 * H, f64::INFINITY, 2.0 * H),
@@ -139,7 +139,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3DoStep with currentCommunicationPoint = NaN",
-            Both,
+            All,
             "fmi3DoStep",
             Stepping,
             |_, i| refused_step(i, f64::NAN, H, 2.0 * H),
@@ -149,7 +149,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3DoStep at a communication point ahead of the instance time",
-            Both,
+            All,
             "fmi3DoStep",
             Stepping,
             |_, i| refused_step(i, 0.5, H, 2.0 * H),
@@ -159,7 +159,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "the first fmi3DoStep not at startTime",
-            Both,
+            All,
             "fmi3DoStep",
             Init,
             |_, i| {
@@ -172,7 +172,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3DoStep repeating the last communication point",
-            Both,
+            All,
             "fmi3DoStep",
             Stepping,
             |_, i| refused_step(i, H, H, 2.0 * H),
@@ -182,7 +182,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3DoStep(0, 1e-12) a second time (repeats t = 0 after a tiny step)",
-            Both,
+            All,
             "fmi3DoStep",
             Tiny,
             |_, i| refused_step(i, 0.0, 1e-12, 1e-12),
@@ -192,7 +192,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3DoStep 1 ms back at t = 2e6 s",
-            Both,
+            All,
             "fmi3DoStep",
             Far,
             |_, i| refused_step(i, FAR_T, H, FAR_T + 1e-3),
@@ -202,7 +202,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3DoStep with t + h == t (h = 1e-12 at t = 2e6 s)",
-            Both,
+            All,
             "fmi3DoStep",
             Far,
             |_, i| refused_step(i, FAR_T + 1e-3, 1e-12, FAR_T + 1e-3),
@@ -212,7 +212,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3DoStep at t = 2e6 s with two ulps of host round-off (tolerated)",
-            Both,
+            All,
             "fmi3DoStep",
             Far,
             |_, i| {
@@ -230,7 +230,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3DoStep at a communication point with host round-off (tolerated)",
-            Both,
+            All,
             "fmi3DoStep",
             Stepping,
             |_, i| i.do_step(2.0 * H * (1.0 + 4.0 * f64::EPSILON), H).0,
@@ -245,7 +245,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3DoStep past the declared stopTime",
-            Both,
+            All,
             "fmi3DoStep",
             StopTime,
             |_, i| refused_step(i, 0.0, 2.0, 0.0),

@@ -119,11 +119,6 @@ pub(crate) const TABLE: [(&str, &str); 71] = [
     ("fmi3ActivateModelPartition", ALL_BUT_FATAL),
 ];
 
-/// Leaks a generated string (cases name themselves with `&'static str`).
-fn leak(s: String) -> &'static str {
-    Box::leak(s.into_boxed_str())
-}
-
 /// The column of the matrix a state case belongs to (`COLUMNS.len()`: the NULL instance).
 pub(crate) fn column(c: &Case) -> usize {
     if c.name.starts_with("NULL instance") {
@@ -147,7 +142,7 @@ pub(crate) fn state_cases() -> Vec<Case> {
             if cell == "." {
                 v.push(Case {
                     name: leak(format!("{func} in {}", HEADERS[col])),
-                    on: Both,
+                    on: All,
                     function: func,
                     start: COLUMNS[col],
                     act: Act::Named(|_, i, func| raw::call(i, i.instance(), func)),
@@ -165,7 +160,7 @@ pub(crate) fn state_cases() -> Vec<Case> {
         let free = func == "fmi3FreeInstance";
         v.push(Case {
             name: leak(format!("NULL instance: {func}")),
-            on: Both,
+            on: All,
             function: func,
             start: Stepping,
             act: Act::Named(|_, i, func| raw::call(i, std::ptr::null_mut(), func)),
@@ -242,7 +237,7 @@ pub(crate) fn unsupported() -> Vec<Case> {
     for (func, why) in UNSUPPORTED {
         v.push(Case {
             name: leak(format!("{func} (does not apply)")),
-            on: Both,
+            on: All,
             function: func,
             start: Stepping,
             act: Act::Named(|_, i, func| raw::call(i, i.instance(), func)),
@@ -256,7 +251,7 @@ pub(crate) fn unsupported() -> Vec<Case> {
             let func = leak(format!("fmi3{kind}{ty}"));
             v.push(Case {
                 name: leak(format!("{func} of vr 1000 (no {ty} variables)")),
-                on: Both,
+                on: All,
                 function: func,
                 start: Stepping,
                 act: Act::Named(|_, i, func| raw::call_with(i, i.instance(), func, &[1000], 1)),
@@ -275,7 +270,7 @@ pub(crate) fn unsupported() -> Vec<Case> {
             let func = leak(format!("fmi3{kind}{ty}"));
             v.push(Case {
                 name: leak(format!("{func} of no value references (nothing to do)")),
-                on: Both,
+                on: All,
                 function: func,
                 start: Stepping,
                 act: Act::Named(|_, i, func| raw::call_with(i, i.instance(), func, &[], 0)),

@@ -8,7 +8,7 @@ pub(crate) fn cases() -> Vec<Case> {
         // -- nValues against the arrays' dimensions --
         case(
             "fmi3SetFloat64 of a 5-array with nValues = 4 (too few)",
-            Both,
+            All,
             "fmi3SetFloat64",
             Stepping,
             |_, i| i.set_float64(&[vr::FIRST], &[0.5; 4]),
@@ -18,7 +18,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3SetFloat64 of a 5-array with nValues = 6 (too many)",
-            Both,
+            All,
             "fmi3SetFloat64",
             Stepping,
             |_, i| i.set_float64(&[vr::FIRST], &[0.5; 6]),
@@ -28,7 +28,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3SetFloat64 of a 5-array with nValues = 0",
-            Both,
+            All,
             "fmi3SetFloat64",
             Stepping,
             |_, i| i.set_float64(&[vr::FIRST], &[]),
@@ -38,7 +38,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3GetFloat64 of a 5-array into 4 values",
-            Both,
+            All,
             "fmi3GetFloat64",
             Stepping,
             |_, i| i.get_float64(&[vr::FIRST], &mut [0.0; 4]),
@@ -48,7 +48,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3GetFloat64 of a 5-array into 6 values (nothing past nValues written)",
-            Both,
+            All,
             "fmi3GetFloat64",
             Stepping,
             |_, i| {
@@ -63,7 +63,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3GetFloat64 of two 5-arrays into 9 values",
-            Both,
+            All,
             "fmi3GetFloat64",
             Stepping,
             |_, i| i.get_float64(&[vr::FIRST, vr::FIRST + 5], &mut [0.0; 9]),
@@ -73,7 +73,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3GetFloat64 of no value references into 3 values",
-            Both,
+            All,
             "fmi3GetFloat64",
             Stepping,
             |_, i| i.get_float64(&[], &mut [0.0; 3]),
@@ -93,7 +93,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3SetBoolean of a scalar with nValues = 2",
-            Both,
+            PlantAndController,
             "fmi3SetBoolean",
             Init,
             |_, i| i.set_boolean(&[vr::BOOLEAN], &[true, true]),
@@ -103,7 +103,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3SetFloat64 of an array and time with 5 values (time is refused first)",
-            Both,
+            All,
             "fmi3SetFloat64",
             Stepping,
             |_, i| i.set_float64(&[vr::FIRST, vr::TIME], &[0.5; 5]),
@@ -113,7 +113,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3GetFloat64 of two arrays in one call (10 values, valid)",
-            Both,
+            All,
             "fmi3GetFloat64",
             Stepping,
             |_, i| {
@@ -129,7 +129,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3SetFloat64 of the same array twice (10 values: the second wins)",
-            Both,
+            All,
             "fmi3SetFloat64",
             Stepping,
             |_, i| {
@@ -145,7 +145,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3GetFloat64 with nvr = 0, nValues = 0 and NULL arrays",
-            Both,
+            All,
             "fmi3GetFloat64",
             Stepping,
             // SAFETY: no values: the FMU must not touch the (NULL) arrays.
@@ -165,7 +165,7 @@ pub(crate) fn cases() -> Vec<Case> {
         // -- value references --
         case(
             "fmi3GetFloat64 of an unknown value reference (999999)",
-            Both,
+            All,
             "fmi3GetFloat64",
             Stepping,
             |_, i| i.get_float64(&[999_999], &mut [0.0]),
@@ -175,7 +175,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3GetFloat64 of vr 1 (the block of time holds only time)",
-            Both,
+            All,
             "fmi3GetFloat64",
             Stepping,
             |_, i| i.get_float64(&[1], &mut [0.0]),
@@ -185,7 +185,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3GetFloat64 of u32::MAX",
-            Both,
+            All,
             "fmi3GetFloat64",
             Stepping,
             |_, i| i.get_float64(&[u32::MAX], &mut [0.0]),
@@ -195,7 +195,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3GetFloat64 of vr 1003, inside the 5-array at 1000",
-            Both,
+            All,
             "fmi3GetFloat64",
             Stepping,
             |_, i| i.get_float64(&[vr::FIRST + 3], &mut [0.0]),
@@ -205,7 +205,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3SetFloat64 of vr 1004, the last element of the array at 1000",
-            Both,
+            All,
             "fmi3SetFloat64",
             Stepping,
             |_, i| i.set_float64(&[vr::FIRST + 4], &[0.5]),
@@ -215,7 +215,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3SetFloat64 of a valid and an unknown vr (nothing is written)",
-            Both,
+            All,
             "fmi3SetFloat64",
             Stepping,
             |_, i| i.set_float64(&[vr::FIRST, 999_999], &[0.5; 6]),
@@ -223,39 +223,12 @@ pub(crate) fn cases() -> Vec<Case> {
             "fmi3SetFloat64: value reference 999999 is not a Float64 variable",
             Unchanged,
         ),
-        case(
-            "fmi3GetFloat64 of the vr after the plant's last array (current at 1075..1077)",
-            Plant,
-            "fmi3GetFloat64",
-            Stepping,
-            |_, i| i.get_float64(&[vr::P_N_REALS], &mut [0.0]),
-            ERROR,
-            "fmi3GetFloat64: value reference 1078 is not a Float64 variable: no variable has it",
-            Unchanged,
-        ),
-        case(
-            "fmi3GetInt32 of vr 2003 (Int32 vrs are 2000..2002)",
-            Controller,
-            "fmi3GetInt32",
-            Stepping,
-            |_, i| i.get_int32(&[vr::INT32 + 3], &mut [0]),
-            ERROR,
-            "fmi3GetInt32: value reference 2003 is not an Int32 variable: no variable has it",
-            Unchanged,
-        ),
-        case(
-            "fmi3GetInt32 on the plant (it has no Int32 variables)",
-            Plant,
-            "fmi3GetInt32",
-            Stepping,
-            |_, i| i.get_int32(&[vr::INT32], &mut [0]),
-            ERROR,
-            "fmi3GetInt32: value reference 2000 is not an Int32 variable: no variable has it",
-            Unchanged,
-        ),
+        past_the_last(Plant, VarType::Real),
+        past_the_last(Controller, VarType::Integer),
+        past_the_last(Plant, VarType::Integer),
         case(
             "fmi3GetString of vr 4000 (no String variables)",
-            Both,
+            All,
             "fmi3GetString",
             Stepping,
             |_, i| raw::call(i, i.instance(), "fmi3GetString"),
@@ -265,7 +238,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3SetString of vr 4000 (no String variables)",
-            Both,
+            All,
             "fmi3SetString",
             Init,
             |_, i| raw::call(i, i.instance(), "fmi3SetString"),
@@ -276,7 +249,7 @@ pub(crate) fn cases() -> Vec<Case> {
         // -- a value reference of another type --
         case(
             "fmi3GetInt32 of a Float64 array (vr 1000)",
-            Both,
+            All,
             "fmi3GetInt32",
             Stepping,
             |_, i| i.get_int32(&[vr::FIRST], &mut [0; 5]),
@@ -316,7 +289,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3GetBoolean of time (vr 0)",
-            Both,
+            All,
             "fmi3GetBoolean",
             Stepping,
             |_, i| i.get_boolean(&[vr::TIME], &mut [false]),
@@ -342,7 +315,7 @@ pub(crate) fn cases() -> Vec<Case> {
         // -- time --
         case(
             "fmi3GetFloat64 of time in step mode (2 ms)",
-            Both,
+            All,
             "fmi3GetFloat64",
             Stepping,
             |_, i| {
@@ -357,7 +330,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3GetFloat64 of time in initialization mode (the start time)",
-            Both,
+            All,
             "fmi3GetFloat64",
             Init,
             |_, i| {
@@ -372,7 +345,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3GetFloat64 of time at 2e6 s + 1 ms",
-            Both,
+            All,
             "fmi3GetFloat64",
             Far,
             |_, i| {
@@ -387,7 +360,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3GetFloat64 of time, an array and time again (7 values)",
-            Both,
+            All,
             "fmi3GetFloat64",
             Stepping,
             |_, i| {
@@ -403,7 +376,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3GetFloat64 of time into 2 values",
-            Both,
+            All,
             "fmi3GetFloat64",
             Stepping,
             |_, i| i.get_float64(&[vr::TIME], &mut [0.0; 2]),
@@ -413,7 +386,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3SetFloat64 of time",
-            Both,
+            All,
             "fmi3SetFloat64",
             Stepping,
             |_, i| i.set_float64(&[vr::TIME], &[5.0]),
@@ -423,7 +396,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3SetFloat64 of time in initialization mode",
-            Both,
+            All,
             "fmi3SetFloat64",
             Init,
             |_, i| i.set_float64(&[vr::TIME], &[5.0]),
@@ -433,7 +406,7 @@ pub(crate) fn cases() -> Vec<Case> {
         ),
         case(
             "fmi3SetFloat64 of an input array and time (nothing is written)",
-            Both,
+            All,
             "fmi3SetFloat64",
             Stepping,
             |_, i| i.set_float64(&[vr::FIRST, vr::TIME], &[0.5, 0.5, 0.5, 0.5, 0.5, 9.0]),

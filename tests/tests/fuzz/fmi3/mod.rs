@@ -2,7 +2,9 @@
 //! (`Case`, with its core helpers here, its typed gets and sets in `values` and its
 //! calls in `calls`), the runner and the test.
 
-use super::{CASE_LEN, DEFAULT_CALLS, DEFAULT_SEED, Rng, TEST_BUILD_SHARE, env_u64, mix, watchdog};
+use super::{
+    CASE_LEN, DEFAULT_CALLS, DEFAULT_SEED, FMUS, Rng, TEST_BUILD_SHARE, env_u64, mix, watchdog,
+};
 use fmi::fmi3::schema::{
     AbstractVariableTrait, ArrayableVariableTrait, Causality, Dimension, Variable,
 };
@@ -14,8 +16,7 @@ use std::time::Instant;
 use uuv_fmu_tests::fmi3::{Fmu3, FmuState3, Instance3, VarType, sys};
 use uuv_fmu_tests::status_name3;
 use uuv_fmu_tests::{
-    DISCARD, ERROR, FATAL, OK, PANIC_ON_STEP_INSTANCE_NAME, Packaged, Status, WARNING, controller,
-    plant,
+    DISCARD, ERROR, FATAL, OK, PANIC_ON_STEP_INSTANCE_NAME, Packaged, Status, WARNING,
 };
 
 mod calls;
@@ -534,17 +535,18 @@ fn fmi3_random_call_sequences_never_crash_hang_or_return_nan() {
     let progress = watchdog(seed, &CURRENT_CASE, "FMI 3.0");
     // The binaries users get, then the test build (target/fmu-test/fmi3, a tenth as many
     // calls), where the instance named PANIC_ON_STEP_INSTANCE_NAME panics in fmi3DoStep.
-    let user = [plant::ID, controller::ID].map(Fmu3::load);
-    let test = [plant::ID, controller::ID].map(|id| Fmu3::load_path(&fmu3_test_path(id)));
+    let user = FMUS.map(|(id, _)| Fmu3::load(id));
+    let test = FMUS.map(|(id, _)| Fmu3::load_path(&fmu3_test_path(id)));
+    let n_fmus = FMUS.len() as u64;
     let started = Instant::now();
     let mut made = 0;
-    for (i, fmu) in user.iter().enumerate() {
-        let n = total.div_ceil(2);
-        made += fuzz_fmu(fmu, seed, 3 + i as u64, n, only_case, &progress, false);
+    for (fmu, (_, streams)) in user.iter().zip(FMUS) {
+        let n = total.div_ceil(n_fmus);
+        made += fuzz_fmu(fmu, seed, streams[2], n, only_case, &progress, false);
     }
-    for (i, fmu) in test.iter().enumerate() {
-        let n = (total / TEST_BUILD_SHARE).div_ceil(2);
-        made += fuzz_fmu(fmu, seed, 8 + i as u64, n, only_case, &progress, true);
+    for (fmu, (_, streams)) in test.iter().zip(FMUS) {
+        let n = (total / TEST_BUILD_SHARE).div_ceil(n_fmus);
+        made += fuzz_fmu(fmu, seed, streams[3], n, only_case, &progress, true);
     }
     let secs = started.elapsed().as_secs_f64();
     eprintln!(
