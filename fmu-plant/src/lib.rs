@@ -309,7 +309,10 @@ impl Model for UuvPlant {
             )
             .map_err(|e| StepError::Discard(format!("step from t = {} s: {e}", Num(t))))?;
         state.noise.advance(h);
-        Self::apply_current(state, values);
+        // Without the Gauss-Markov part the current stays the one set at initialization.
+        if state.noise.current_varies() {
+            Self::apply_current(state, values);
+        }
         Ok(())
     }
 }

@@ -196,6 +196,11 @@ impl Noise {
         Ok(noise)
     }
 
+    /// Whether the Gauss-Markov current is on (else [`Noise::current`] stays zero).
+    pub fn current_varies(&self) -> bool {
+        self.current_on
+    }
+
     /// Whether the measurements differ from the truth at all (noise or bias).
     pub fn measurement_on(&self) -> bool {
         self.measurement_on
