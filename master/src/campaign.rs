@@ -11,23 +11,33 @@
 //! non-OK status, including parameter values the FMU refuses). After a run that did not end
 //! OK the next one instantiates afresh, so a broken instance never carries over.
 //!
+//! A request with `thrusters_fmu` puts that thruster FMU (`uuv_thrusters`, FMI 2.0) between
+//! the controller and the plant, with its parameters `thrusters` by name; the worker opens it
+//! once and keeps its instance like the others, and the report adds [`ThrusterMetrics`]. A
+//! request with `measured` feeds the controller the plant's measured outputs (`eta_meas`,
+//! `eta_dot_meas`, `eta_ddot_meas`, found by name) instead of the true ones; its metrics are
+//! then those of the true tracking error, eta - eta_d (`uuv::control::tracking_error` of the
+//! plant's `eta` and the controller's `eta_d`), not the controller's measured `e`.
+//!
 //! A run's report depends only on its request: the same request gives the same bits on any
 //! worker, after any earlier runs (the tests check this through `uuvfmu campaign`).
 
 use std::collections::BTreeMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use fmi::fmi2::schema::ScalarVariableElement;
+use fmi::fmi2::schema::{Causality, ScalarVariableElement};
 use fmu_host::fmi2::{Fmu, Instance};
 use fmu_host::{DISCARD, OK, Status, WARNING, status_name};
 use serde::{Deserialize, Serialize};
-use uuv::sim::{Metrics, MetricsAccumulator};
+use uuv::control::tracking_error;
+use uuv::sim::{Metrics, MetricsAccumulator, Sample};
+use uuv::thrusters::ThrusterOutputs;
 
-use crate::{ClosedLoop, Coupling};
+use crate::{ClosedLoop, Coupling, CsSlave};
 
 /// One run, as `uuvfmu campaign` sends it (a JSON line).
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RunRequest {
     /// The caller's name for the run, returned in its report.
@@ -45,6 +55,18 @@ pub struct RunRequest {
     pub plant: BTreeMap<String, serde_json::Value>,
     #[serde(default)]
     pub controller: BTreeMap<String, serde_json::Value>,
+    /// The thruster FMU (an FMI 2.0 `uuv_thrusters.fmu`) between the controller and the
+    /// plant; none: the controller's tau goes to the plant directly.
+    #[serde(default)]
+    pub thrusters_fmu: Option<PathBuf>,
+    /// The thruster FMU's parameter values by name (`layout`, `thruster_failed`, `tau_lag`,
+    /// ...), as for the plant and the controller; only with `thrusters_fmu`.
+    #[serde(default)]
+    pub thrusters: BTreeMap<String, serde_json::Value>,
+    /// Feed the controller the plant's measured outputs `eta_meas`, `eta_dot_meas`,
+    /// `eta_ddot_meas` (15 consecutive Reals) instead of the true `eta`..`eta_ddot`.
+    #[serde(default)]
+    pub measured: bool,
 }
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -76,14 +98,76 @@ pub struct RunReport {
     pub metrics: Option<Metrics>,
     /// Wall time of the run [s], set-up included.
     pub wall_time: f64,
+    /// With the thruster FMU (only when `ok`): its figures of merit.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thrusters: Option<ThrusterMetrics>,
 }
 
-/// A worker's two FMUs and the instances it keeps between runs.
+/// A run's thruster figures, as uuvfmu's `results.thruster_metrics` computes them from a
+/// recorded fmpy run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ThrusterMetrics {
+    /// max |thrust| over the thrusters and every sample t_0 .. t_N [N].
+    pub max_abs_thrust: f64,
+    /// The electrical energy, the power of t_k held over each step: h sum_(k < N) P_k [J].
+    pub energy: f64,
+    /// The smallest alpha over t_0 .. t_N (1: every command produced in full).
+    pub min_alpha: f64,
+}
+
+/// [`ThrusterMetrics`] folded sample by sample.
+#[derive(Debug, Clone)]
+pub struct ThrusterAccumulator {
+    h: f64,
+    max_abs_thrust: f64,
+    power_sum: f64,
+    min_alpha: f64,
+}
+
+impl ThrusterAccumulator {
+    pub fn new(h: f64) -> Self {
+        ThrusterAccumulator {
+            h,
+            max_abs_thrust: 0.0,
+            power_sum: 0.0,
+            min_alpha: f64::INFINITY,
+        }
+    }
+
+    /// The outputs of one sample; `stepped`: the plant stepped with them (every sample but
+    /// the last).
+    pub fn push(&mut self, o: &ThrusterOutputs, stepped: bool) {
+        for x in o.thrust {
+            self.max_abs_thrust = self.max_abs_thrust.max(x.abs());
+        }
+        self.min_alpha = self.min_alpha.min(o.alpha);
+        if stepped {
+            self.power_sum += o.power;
+        }
+    }
+
+    pub fn metrics(&self) -> ThrusterMetrics {
+        ThrusterMetrics {
+            max_abs_thrust: self.max_abs_thrust,
+            energy: self.power_sum * self.h,
+            min_alpha: self.min_alpha,
+        }
+    }
+}
+
+/// A worker's FMUs and the instances it keeps between runs.
 pub struct Worker {
     plant: Fmu,
     controller: Fmu,
     instances: Option<(Instance, Instance)>,
+    /// The thruster FMU of the last request that named one (reopened when a request names
+    /// another file), and its kept instance.
+    thruster_fmu: Option<Fmu>,
+    thruster_instance: Option<Instance>,
 }
+
+/// What a loop gives back: the metrics (and the thruster figures), or the failed call.
+type Folded = Result<(Metrics, Option<ThrusterMetrics>), (String, Status)>;
 
 impl Worker {
     /// Loads the two FMI 2.0 FMUs (unpacked once, their libraries loaded once).
@@ -92,18 +176,21 @@ impl Worker {
             plant: Fmu::open(plant)?,
             controller: Fmu::open(controller)?,
             instances: None,
+            thruster_fmu: None,
+            thruster_instance: None,
         })
     }
 
     /// Runs one request; never panics on bad values (they are a `failed` report).
     pub fn run(&mut self, req: &RunRequest) -> RunReport {
         let start = Instant::now();
-        let (outcome, message, steps, metrics) = match self.run_inner(req) {
-            Ok((steps, m)) => (Outcome::Ok, None, steps, Some(m)),
+        let (outcome, message, steps, metrics, thrusters) = match self.run_inner(req) {
+            Ok((steps, m, t)) => (Outcome::Ok, None, steps, Some(m), t),
             Err(f) => {
                 // Start the next run from fresh instances.
                 self.instances = None;
-                (f.outcome, Some(f.message), f.steps, None)
+                self.thruster_instance = None;
+                (f.outcome, Some(f.message), f.steps, None, None)
             }
         };
         RunReport {
@@ -113,16 +200,36 @@ impl Worker {
             steps,
             metrics,
             wall_time: start.elapsed().as_secs_f64(),
+            thrusters,
         }
     }
 
-    fn run_inner(&mut self, req: &RunRequest) -> Result<(usize, Metrics), Failure> {
+    fn run_inner(
+        &mut self,
+        req: &RunRequest,
+    ) -> Result<(usize, Metrics, Option<ThrusterMetrics>), Failure> {
         let n = steps_of(req)?;
+        if req.thrusters_fmu.is_none() && !req.thrusters.is_empty() {
+            return Err(failed(
+                "thruster parameters without thrusters_fmu: no thruster FMU to set them on".into(),
+            ));
+        }
+        if let Some(path) = &req.thrusters_fmu {
+            self.open_thrusters(path)?;
+        }
         let (p, c) = self.ready_instances()?;
-        for (inst, values, what) in [
+        let t = match &req.thrusters_fmu {
+            Some(_) => Some(self.ready_thrusters()?),
+            None => None,
+        };
+        let mut inits = vec![
             (&p, &req.plant, "plant"),
             (&c, &req.controller, "controller"),
-        ] {
+        ];
+        if let Some(t) = &t {
+            inits.push((t, &req.thrusters, "thrusters"));
+        }
+        for (inst, values, what) in inits {
             inst.log().clear();
             call(
                 inst,
@@ -133,46 +240,63 @@ impl Worker {
             set_parameters(inst, values, what)?;
             call(inst, inst.exit_init(), what, "fmi2ExitInitializationMode")?;
         }
+        let measured = if req.measured {
+            Some(measured_block(&p)?)
+        } else {
+            None
+        };
         let coupling = match req.coupling {
             CouplingName::GaussSeidel => Coupling::GaussSeidel,
             CouplingName::Jacobi => Coupling::Jacobi,
         };
         let mut lp = ClosedLoop::new(p, c, req.h).with_coupling(coupling);
-        let mut acc = MetricsAccumulator::new(n as f64 * req.h);
-        let result = (|| {
-            for _ in 0..n {
-                acc.push(&lp.step()?);
-            }
-            acc.push(&lp.sample()?);
-            Ok::<_, (String, Status)>(())
-        })();
-        let steps = lp.k;
-        let ClosedLoop {
-            plant, controller, ..
-        } = lp;
-        match result {
-            Ok(()) => {
-                self.instances = Some((plant, controller));
-                Ok((n, acc.metrics()))
-            }
-            Err((what, status)) => {
-                let log: Vec<String> = plant
-                    .log()
-                    .texts()
-                    .into_iter()
-                    .chain(controller.log().texts())
-                    .collect();
-                Err(Failure {
-                    outcome: if status == DISCARD {
-                        Outcome::Discarded
-                    } else {
-                        Outcome::Failed
-                    },
-                    message: format!("{what}: {}", log.join("; ")),
-                    steps,
-                })
-            }
+        if let Some(first) = measured {
+            lp = lp.with_measured(first);
         }
+        let (result, steps, log, kept) = match t {
+            None => {
+                let r = fold(&mut lp, n, req.t_end);
+                let log = logs(&[&lp.plant, &lp.controller]);
+                (r, lp.k, log, (lp.plant, lp.controller, None))
+            }
+            Some(t) => {
+                let mut lp = lp.with_thrusters(t);
+                let r = fold(&mut lp, n, req.t_end);
+                let log = logs(&[&lp.plant, &lp.controller, lp.thrusters.as_ref().unwrap()]);
+                (r, lp.k, log, (lp.plant, lp.controller, lp.thrusters))
+            }
+        };
+        match result {
+            Ok((m, tm)) => {
+                let (plant, controller, thrusters) = kept;
+                self.instances = Some((plant, controller));
+                if thrusters.is_some() {
+                    self.thruster_instance = thrusters;
+                }
+                Ok((n, m, tm))
+            }
+            Err((what, status)) => Err(Failure {
+                outcome: if status == DISCARD {
+                    Outcome::Discarded
+                } else {
+                    Outcome::Failed
+                },
+                message: format!("{what}: {log}"),
+                steps,
+            }),
+        }
+    }
+
+    /// The thruster FMU at `path`, opened once (again when a request names another file;
+    /// its kept instance goes with the old one).
+    fn open_thrusters(&mut self, path: &Path) -> Result<(), Failure> {
+        if self.thruster_fmu.as_ref().map(|f| f.file()) != Some(path) {
+            self.thruster_instance = None;
+            self.thruster_fmu = None;
+            let fmu = Fmu::open(path).map_err(|e| failed(format!("thrusters_fmu: {e}")))?;
+            self.thruster_fmu = Some(fmu);
+        }
+        Ok(())
     }
 
     /// The kept instances after fmi2Reset, or new ones.
@@ -183,18 +307,90 @@ impl Worker {
         {
             return Ok((p, c));
         }
-        let inst = |fmu: &Fmu, name: &str| {
-            fmu.instantiate_with(fmu.args(name)).map_err(|log| Failure {
-                outcome: Outcome::Failed,
-                message: format!("fmi2Instantiate({name}) returned NULL: {}", log.dump()),
-                steps: 0,
-            })
-        };
         Ok((
-            inst(&self.plant, "plant")?,
-            inst(&self.controller, "controller")?,
+            instantiate(&self.plant, "plant")?,
+            instantiate(&self.controller, "controller")?,
         ))
     }
+
+    /// The kept thruster instance after fmi2Reset, or a new one (after `open_thrusters`).
+    fn ready_thrusters(&mut self) -> Result<Instance, Failure> {
+        if let Some(t) = self.thruster_instance.take()
+            && t.reset() == OK
+        {
+            return Ok(t);
+        }
+        let fmu = self.thruster_fmu.as_ref().expect("open_thrusters first");
+        instantiate(fmu, "thrusters")
+    }
+}
+
+fn instantiate(fmu: &Fmu, name: &str) -> Result<Instance, Failure> {
+    fmu.instantiate_with(fmu.args(name)).map_err(|log| Failure {
+        outcome: Outcome::Failed,
+        message: format!("fmi2Instantiate({name}) returned NULL: {}", log.dump()),
+        steps: 0,
+    })
+}
+
+/// Every message the instances logged, joined.
+fn logs(instances: &[&Instance]) -> String {
+    let texts: Vec<String> = instances.iter().flat_map(|i| i.log().texts()).collect();
+    texts.join("; ")
+}
+
+/// n steps and the last sample of `lp`, folded into the metrics as they come. With measured
+/// outputs the metrics take the true tracking error (see the module docs).
+fn fold<T: CsSlave>(lp: &mut ClosedLoop<Instance, Instance, T>, n: usize, t_end: f64) -> Folded {
+    let mut acc = MetricsAccumulator::new(t_end);
+    let mut thr = lp
+        .thrusters
+        .as_ref()
+        .map(|_| ThrusterAccumulator::new(lp.h));
+    let measured = lp.measured_outputs().is_some();
+    for k in 0..=n {
+        let mut s: Sample = if k < n { lp.step()? } else { lp.sample()? };
+        if measured {
+            s.control.e = tracking_error(&s.plant.eta, &s.control.eta_d);
+        }
+        acc.push(&s);
+        if let (Some(a), Some(o)) = (thr.as_mut(), lp.thruster_outputs()) {
+            a.push(&o, k < n);
+        }
+    }
+    Ok((acc.metrics(), thr.map(|a| a.metrics())))
+}
+
+/// The plant's measured block: the value reference of `eta_meas[1]`, after checking that
+/// `eta_meas`, `eta_dot_meas`, `eta_ddot_meas` are 15 consecutive Real outputs from it.
+fn measured_block(plant: &Instance) -> Result<u32, Failure> {
+    let md = plant.fmu().description();
+    let mut first = None;
+    for (i, base) in ["eta_meas", "eta_dot_meas", "eta_ddot_meas"]
+        .iter()
+        .enumerate()
+    {
+        for j in 0..5 {
+            let name = format!("{base}[{}]", j + 1);
+            let var = md.model_variable_by_name(&name).map_err(|_| {
+                failed(format!(
+                    "measured: the plant has no variable '{name}' (no measured outputs)"
+                ))
+            })?;
+            let vr = var.value_reference;
+            let want = *first.get_or_insert(vr) + (5 * i + j) as u32;
+            if !matches!(var.elem, ScalarVariableElement::Real(_))
+                || var.causality != Causality::Output
+                || vr != want
+            {
+                return Err(failed(format!(
+                    "measured: the plant's '{name}' (vr {vr}) is not the Real output at vr {want} \
+                     (eta_meas, eta_dot_meas, eta_ddot_meas must be 15 consecutive Real outputs)"
+                )));
+            }
+        }
+    }
+    Ok(first.expect("15 names"))
 }
 
 struct Failure {
@@ -274,4 +470,36 @@ fn set_parameters(
         call(inst, s, what, &format!("set '{name}' = {value}"))?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A request's numbers are Python's repr of each double (the shortest text that reads back
+    /// as it); the worker must read back the same double, or the FMUs get a parameter an ulp
+    /// off the campaign's (serde_json's default float parser misreads about 1 in 7 of them).
+    #[test]
+    fn request_numbers_parse_to_the_double_they_print() {
+        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+        for _ in 0..20_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let v = 100.0 + (x >> 11) as f64 / (1u64 << 53) as f64 * 200.0;
+            let line =
+                format!(r#"{{"run": "r", "t_end": {v:?}, "h": 1e-3, "plant": {{"m": {v:?}}}}}"#);
+            let req: RunRequest = serde_json::from_str(&line).unwrap();
+            assert_eq!(req.t_end.to_bits(), v.to_bits(), "{v:?}");
+            assert_eq!(
+                req.plant["m"].as_f64().unwrap().to_bits(),
+                v.to_bits(),
+                "{v:?}"
+            );
+        }
+        // 207.11728082906714: one the default parser reads as 207.1172808290671.
+        let req: RunRequest =
+            serde_json::from_str(r#"{"run": "", "t_end": 207.11728082906714, "h": 1}"#).unwrap();
+        assert_eq!(req.t_end.to_bits(), 0x4069_e3c0_c3b9_a951);
+    }
 }

@@ -3,11 +3,16 @@
 //! [`ClosedLoop`] is the protocol of `docs/ARCHITECTURE.md` ("The closed-loop protocol":
 //! Gauss-Seidel, controller first) over two initialized co-simulation slaves, anything that
 //! is a [`CsSlave`]: an FMI 2.0 [`fmu_host::fmi2::Instance`], an FMI 3.0
-//! [`fmu_host::fmi3::Instance3`] or the `fmi` importer's own instances. It records
-//! [`uuv::sim::Sample`]s, so its runs compare directly with `uuv::sim::simulate`. The
-//! integration tests, the benchmarks, `paper-loop` and the campaign worker
-//! ([`campaign`], the binary `uuv-campaign-worker` behind `uuvfmu campaign`) all step the
-//! FMUs with it.
+//! [`fmu_host::fmi3::Instance3`] or the `fmi` importer's own instances. Optionally a third
+//! slave, the thruster FMU `uuv_thrusters`, sits between them
+//! ([`ClosedLoop::with_thrusters`]: controller `tau` -> thrusters `tau_cmd`, thrusters `tau`
+//! -> plant `tau`, in the call order of uuvfmu's fmpy master), and the controller may be fed
+//! the plant's measured outputs instead of the true ones ([`ClosedLoop::with_measured`]). It
+//! records [`uuv::sim::Sample`]s, so its runs compare directly with `uuv::sim::simulate`, and
+//! with thrusters the thrusters' outputs as [`uuv::thrusters::ThrusterOutputs`]
+//! ([`ClosedLoop::thruster_outputs`], [`ClosedLoop::run_recorded`]). The integration tests,
+//! `paper-loop` and the campaign worker ([`campaign`], the binary `uuv-campaign-worker`
+//! behind `uuvfmu campaign`) all step the FMUs with it.
 //!
 //! The master speaks in the FMUs' element value references (`uuv_fmu_vr`, those of the FMI
 //! 2.0 model descriptions); an FMI 3.0 instance turns each run of elements into its array
@@ -26,7 +31,8 @@ use uuv::control::ControlOutput;
 use uuv::plant::PlantOutputs;
 use uuv::scenario::ReferenceSample;
 use uuv::sim::Sample;
-use uuv_fmu_vr::{controller, plant};
+use uuv::thrusters::{MAX_THRUSTERS, ThrusterOutputs};
+use uuv_fmu_vr::{controller, plant, thrusters};
 
 /// The three calls a co-simulation master needs, over any instance type.
 pub trait CsSlave {
@@ -114,6 +120,12 @@ const CONTROLLER_REFERENCE: [u32; 15] = consecutive(controller::vr::ETA_REF);
 /// Controller outputs tau, e, s, eta_d (30..50).
 const CONTROLLER_OUTPUTS: [u32; 20] = consecutive(controller::vr::TAU);
 const PLANT_TAU: [u32; 5] = consecutive(plant::vr::TAU);
+/// Thruster input tau_cmd.
+const THRUSTERS_TAU_CMD: [u32; 5] = consecutive(thrusters::vr::TAU_CMD);
+/// The number of thruster outputs the loop reads: tau, thrust[1..8], power, alpha,
+/// roll_moment (consecutive from `tau`, vr 5..21), what the fmpy master records.
+pub const THRUSTER_OUTPUTS: usize = 16;
+const THRUSTERS_OUT: [u32; THRUSTER_OUTPUTS] = consecutive(thrusters::vr::TAU);
 
 fn v5(x: &[f64]) -> Vector5 {
     Vector5::from_column_slice(&x[..5])
@@ -134,13 +146,64 @@ pub enum Coupling {
     Jacobi,
 }
 
+/// The type of a loop without a thruster slave ([`ClosedLoop`]'s default third parameter):
+/// it has no values, so `Option<NoThrusters>` is always `None` and the two-FMU loop compiles
+/// to what it was before the thruster slave existed.
+#[derive(Debug)]
+pub enum NoThrusters {}
+
+impl CsSlave for NoThrusters {
+    fn set_reals(&mut self, _: &[u32], _: &[f64]) -> Status {
+        match *self {}
+    }
+    fn get_reals(&mut self, _: &[u32], _: &mut [f64]) -> Status {
+        match *self {}
+    }
+    fn step(&mut self, _: f64, _: f64) -> Status {
+        match *self {}
+    }
+}
+
+/// The thruster outputs of one communication point as the loop read them (the 16 values of
+/// [`THRUSTER_OUTPUTS`]), in the library's type.
+fn thruster_outputs_of(x: &[f64; THRUSTER_OUTPUTS]) -> ThrusterOutputs {
+    let mut thrust = [0.0; MAX_THRUSTERS];
+    thrust.copy_from_slice(&x[5..13]);
+    ThrusterOutputs {
+        tau: v5(&x[0..]),
+        thrust,
+        power: x[13],
+        alpha: x[14],
+        roll: x[15],
+    }
+}
+
+/// A recorded run with the thruster slave: the samples t_0 .. t_n and, at each, the thruster
+/// outputs the plant's tau came from (empty without thrusters).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Run {
+    pub samples: Vec<Sample>,
+    pub thrusters: Vec<ThrusterOutputs>,
+}
+
 /// The closed loop of `docs/ARCHITECTURE.md` (Gauss-Seidel, controller first) over two
-/// initialized slaves. The master passes `currentCommunicationPoint = t_k = k h` (computed,
-/// not accumulated); samples are stamped with the slaves' own time `t_state` = fl(t_(k-1) + h)
-/// (the time an FMU evaluates its outputs at), exactly like `uuv::sim::ClosedLoop`.
-pub struct ClosedLoop<P, C> {
+/// initialized slaves, optionally with a thruster slave between them
+/// ([`ClosedLoop::with_thrusters`]). The master passes `currentCommunicationPoint = t_k = k h`
+/// (computed, not accumulated); samples are stamped with the slaves' own time `t_state` =
+/// fl(t_(k-1) + h) (the time an FMU evaluates its outputs at), exactly like
+/// `uuv::sim::ClosedLoop`.
+///
+/// With thrusters, one communication step makes the calls of uuvfmu's fmpy master
+/// (`run_closed_loop(..., thrusters_fmu=...)`) in its order: plant outputs; controller inputs
+/// and outputs (Jacobi: outputs, then inputs); the controller's tau as the thrusters'
+/// `tau_cmd`; the thrusters' outputs (tau, thrust, power, alpha, roll_moment); their tau as
+/// the plant's; then the plant, the controller and the thrusters step from t_k.
+pub struct ClosedLoop<P, C, T = NoThrusters> {
     pub plant: P,
     pub controller: C,
+    /// The thruster slave (an initialized `uuv_thrusters`): controller `tau` -> its `tau_cmd`,
+    /// its `tau` -> plant `tau`.
+    pub thrusters: Option<T>,
     pub h: f64,
     /// Index of the next communication point.
     pub k: usize,
@@ -151,6 +214,14 @@ pub struct ClosedLoop<P, C> {
     /// `eta_ref`, `eta_ref_dot`, `eta_ref_ddot` at `t_state` before its outputs are read.
     pub reference: Option<Box<dyn Fn(f64) -> ReferenceSample + Send>>,
     pub coupling: Coupling,
+    /// The plant's 15 consecutive Real outputs the controller's eta, eta_dot, eta_ddot come
+    /// from: None = the true `eta`..`eta_ddot` (vr 10..25); Some = a measured block
+    /// (`eta_meas`, `eta_dot_meas`, `eta_ddot_meas`), [`ClosedLoop::with_measured`].
+    measured: Option<[u32; 15]>,
+    /// The measured block read at the last sample (with `measured`).
+    meas: [f64; 15],
+    /// The thruster outputs read at the last sample (with thrusters).
+    thruster_out: [f64; THRUSTER_OUTPUTS],
 }
 
 impl<P: CsSlave, C: CsSlave> ClosedLoop<P, C> {
@@ -158,14 +229,39 @@ impl<P: CsSlave, C: CsSlave> ClosedLoop<P, C> {
         ClosedLoop {
             plant,
             controller,
+            thrusters: None,
             h,
             k: 0,
             t_state: 0.0,
             reference: None,
             coupling: Coupling::GaussSeidel,
+            measured: None,
+            meas: [0.0; 15],
+            thruster_out: [0.0; THRUSTER_OUTPUTS],
         }
     }
 
+    /// The same loop with the thruster slave `thrusters` between the controller and the plant
+    /// (before the first step).
+    pub fn with_thrusters<T: CsSlave>(self, thrusters: T) -> ClosedLoop<P, C, T> {
+        assert_eq!(self.k, 0, "with_thrusters: the loop has already stepped");
+        ClosedLoop {
+            plant: self.plant,
+            controller: self.controller,
+            thrusters: Some(thrusters),
+            h: self.h,
+            k: self.k,
+            t_state: self.t_state,
+            reference: self.reference,
+            coupling: self.coupling,
+            measured: self.measured,
+            meas: self.meas,
+            thruster_out: self.thruster_out,
+        }
+    }
+}
+
+impl<P: CsSlave, C: CsSlave, T: CsSlave> ClosedLoop<P, C, T> {
     /// Feeds the controller the reference `r` (it must be initialized with `reference` = 2).
     pub fn with_reference(mut self, r: impl Fn(f64) -> ReferenceSample + Send + 'static) -> Self {
         self.reference = Some(Box::new(r));
@@ -178,17 +274,40 @@ impl<P: CsSlave, C: CsSlave> ClosedLoop<P, C> {
         self
     }
 
+    /// The controller's eta, eta_dot, eta_ddot from the plant's 15 consecutive Real outputs
+    /// at `first` (the plant's `eta_meas[1]`: eta_meas, eta_dot_meas, eta_ddot_meas) instead
+    /// of its true `eta`..`eta_ddot`. The samples still record the true plant outputs.
+    pub fn with_measured(mut self, first: u32) -> Self {
+        self.measured = Some(consecutive(first));
+        self
+    }
+
     /// The master's communication point t_k = k h.
     pub fn time(&self) -> f64 {
         self.k as f64 * self.h
     }
 
+    /// The thruster outputs of the last sample (those whose tau the plant got at its t_k);
+    /// None without thrusters.
+    pub fn thruster_outputs(&self) -> Option<ThrusterOutputs> {
+        self.thrusters
+            .as_ref()
+            .map(|_| thruster_outputs_of(&self.thruster_out))
+    }
+
+    /// The last measured block the controller got (with [`ClosedLoop::with_measured`]).
+    pub fn measured_outputs(&self) -> Option<&[f64; 15]> {
+        self.measured.as_ref().map(|_| &self.meas)
+    }
+
     /// Protocol steps 1-2 at t_k: read the plant outputs, set the controller's inputs, read
-    /// the controller's outputs. Err: which call failed and its status.
+    /// the controller's outputs (and, with thrusters, set their command and read their
+    /// outputs). Err: which call failed and its status.
     pub fn sample(&mut self) -> Result<Sample, (String, Status)> {
         let p = self.plant_outputs()?;
         self.set_controller_inputs(&p)?;
         let c = self.controller_outputs()?;
+        self.command_thrusters(&c)?;
         Ok(self.record(&p, &c))
     }
 
@@ -199,14 +318,27 @@ impl<P: CsSlave, C: CsSlave> ClosedLoop<P, C> {
             "plant fmi2GetReal(outputs)",
             self.t_state,
         )?;
+        if let Some(vrs) = &self.measured {
+            check(
+                self.plant.get_reals(vrs, &mut self.meas),
+                "plant fmi2GetReal(eta_meas, eta_dot_meas, eta_ddot_meas)",
+                self.t_state,
+            )?;
+        }
         Ok(p)
     }
 
     fn set_controller_inputs(&mut self, p: &[f64; 25]) -> Result<(), (String, Status)> {
         let t = self.t_state;
-        // eta, eta_dot, eta_ddot: plant vrs 10..25 = p[0..15], the controller's inputs 0..15.
+        // eta, eta_dot, eta_ddot: plant vrs 10..25 = p[0..15] (or the measured block), the
+        // controller's inputs 0..15.
+        let meas = if self.measured.is_some() {
+            &self.meas[..]
+        } else {
+            &p[..15]
+        };
         check(
-            self.controller.set_reals(&CONTROLLER_MEASUREMENT, &p[..15]),
+            self.controller.set_reals(&CONTROLLER_MEASUREMENT, meas),
             "controller fmi2SetReal(eta, eta_dot, eta_ddot)",
             t,
         )?;
@@ -235,6 +367,25 @@ impl<P: CsSlave, C: CsSlave> ClosedLoop<P, C> {
         Ok(c)
     }
 
+    /// With thrusters: the controller's tau (c[0..5]) as their `tau_cmd`, then their outputs
+    /// read into `thruster_out`.
+    fn command_thrusters(&mut self, c: &[f64; 20]) -> Result<(), (String, Status)> {
+        if let Some(thr) = self.thrusters.as_mut() {
+            let t = self.t_state;
+            check(
+                thr.set_reals(&THRUSTERS_TAU_CMD, &c[..5]),
+                "thrusters fmi2SetReal(tau_cmd)",
+                t,
+            )?;
+            check(
+                thr.get_reals(&THRUSTERS_OUT, &mut self.thruster_out),
+                "thrusters fmi2GetReal(tau, thrust, power, alpha, roll_moment)",
+                t,
+            )?;
+        }
+        Ok(())
+    }
+
     fn record(&self, p: &[f64; 25], c: &[f64; 20]) -> Sample {
         Sample {
             t: self.t_state,
@@ -255,7 +406,9 @@ impl<P: CsSlave, C: CsSlave> ClosedLoop<P, C> {
     }
 
     /// One communication step (protocol steps 1-4); returns the sample of t_k: the plant's
-    /// outputs at t_k and the controller's outputs whose tau the plant steps with.
+    /// outputs at t_k and the controller's outputs whose tau the plant steps with (with
+    /// thrusters: whose tau the thrusters were commanded; [`ClosedLoop::thruster_outputs`]
+    /// has what the plant got).
     pub fn step(&mut self) -> Result<Sample, (String, Status)> {
         let sample = match self.coupling {
             Coupling::Jacobi if self.k > 0 => {
@@ -263,12 +416,16 @@ impl<P: CsSlave, C: CsSlave> ClosedLoop<P, C> {
                 let p = self.plant_outputs()?;
                 let c = self.controller_outputs()?;
                 self.set_controller_inputs(&p)?;
+                self.command_thrusters(&c)?;
                 self.record(&p, &c)
             }
             _ => self.sample()?,
         };
         let t = self.time();
-        let tau: [f64; 5] = sample.control.tau.into();
+        let tau: [f64; 5] = match self.thrusters {
+            Some(_) => std::array::from_fn(|i| self.thruster_out[i]),
+            None => sample.control.tau.into(),
+        };
         check(
             self.plant.set_reals(&PLANT_TAU, &tau),
             "plant fmi2SetReal(tau)",
@@ -276,6 +433,9 @@ impl<P: CsSlave, C: CsSlave> ClosedLoop<P, C> {
         )?;
         check(self.plant.step(t, self.h), "plant fmi2DoStep", t)?;
         check(self.controller.step(t, self.h), "controller fmi2DoStep", t)?;
+        if let Some(thr) = self.thrusters.as_mut() {
+            check(thr.step(t, self.h), "thrusters fmi2DoStep", t)?;
+        }
         self.k += 1;
         self.t_state = t + self.h;
         Ok(sample)
@@ -288,6 +448,24 @@ impl<P: CsSlave, C: CsSlave> ClosedLoop<P, C> {
             out.push(self.step()?);
         }
         out.push(self.sample()?);
+        Ok(out)
+    }
+
+    /// [`ClosedLoop::run`], also recording the thruster outputs of every sample (none
+    /// without thrusters).
+    pub fn run_recorded(&mut self, n: usize) -> Result<Run, (String, Status)> {
+        let with = self.thrusters.is_some();
+        let mut out = Run {
+            samples: Vec::with_capacity(n + 1),
+            thrusters: Vec::with_capacity(if with { n + 1 } else { 0 }),
+        };
+        for k in 0..=n {
+            out.samples
+                .push(if k < n { self.step()? } else { self.sample()? });
+            if let Some(o) = self.thruster_outputs() {
+                out.thrusters.push(o);
+            }
+        }
         Ok(out)
     }
 }

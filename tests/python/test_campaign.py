@@ -1,5 +1,7 @@
-"""Issue 15: robustness campaigns on Dask (uuvfmu.campaign, docs/CAMPAIGN.md), end to end
-through the packaged FMUs and the campaign worker (uuv-campaign-worker).
+"""Issues 15 and 16: robustness campaigns on Dask (uuvfmu.campaign, docs/CAMPAIGN.md), end to end
+through the packaged FMUs and the campaign worker (uuv-campaign-worker); issue 16's optional
+axes: the ocean current (constant and Gauss-Markov), measurement noise, the thruster FMU and a
+failed thruster.
 
 The worker program is the one `worker_program()` finds ($UUV_CAMPAIGN_WORKER, which
 scripts/test points at the build its `cargo test` made); it must be newer than its sources.
@@ -19,9 +21,9 @@ import pyarrow.parquet as pq
 import pytest
 
 from uuvfmu import AXES, names
-from uuvfmu.campaign import Config, ConfigError, config as cfg, load_config, rerun, run_campaign
+from uuvfmu.campaign import Config, ConfigError, config as cfg, load_config, requests, rerun, run_campaign
 from uuvfmu.campaign.execute import read_records, worker_program
-from uuvfmu.campaign.samples import samples as make_samples
+from uuvfmu.campaign.samples import axes as make_axes, plant_seed, samples as make_samples
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -55,7 +57,9 @@ def reference(tmp_path_factory) -> Path:
 
 def _same_tables(a: Path, b: Path) -> None:
     assert (a / "runs.csv").read_bytes() == (b / "runs.csv").read_bytes()
-    assert pq.read_table(a / "runs.parquet").equals(pq.read_table(b / "runs.parquet"))
+    ta, tb = pq.read_table(a / "runs.parquet"), pq.read_table(b / "runs.parquet")
+    # repr: every float exactly, and a NaN (a run that did not end OK) equal to a NaN
+    assert ta.schema == tb.schema and [repr(r) for r in ta.to_pylist()] == [repr(r) for r in tb.to_pylist()]
 
 
 def test_a_tiny_campaign_end_to_end(reference, plant_fmu):
@@ -180,6 +184,24 @@ def test_a_capsizing_sample_is_discarded_with_the_fmus_message(tmp_path):
     assert "| FTDSMC | 3 | 0 | 3 | 0 |" in (out / "report.md").read_text()
 
 
+# The metrics that sum over the run (numpy sums pairwise, the worker in order: last bits only).
+SUMMED = ("late_rms_", "total_variation_", "worst_late_rms", "energy")
+
+
+def _same_runs(a: list[dict], b: list[dict]) -> None:
+    """Two masters' tables of one campaign: the same runs, outcomes and sampled values; the
+    summed metrics to 1e-9 relative; every other number bit for bit (max |tau|, late max |e|,
+    settling time, max |thrust|, min alpha each pick one sample: equal only if the two
+    trajectories are)."""
+    for x, y in zip(a, b, strict=True):
+        assert (x["sample_id"], x["controller"], x["outcome"]) == (y["sample_id"], y["controller"], y["outcome"])
+        for k, v in x.items():
+            if isinstance(v, float) and math.isfinite(v) and k.startswith(SUMMED):
+                assert y[k] == pytest.approx(v, rel=1e-9, abs=1e-15), k
+            elif k not in ("message", "worker"):
+                assert repr(y[k]) == repr(v), (x["sample_id"], x["controller"], k)
+
+
 def test_the_fmpy_master_gives_the_rust_masters_table(tmp_path):
     # Every optional axis on: communication steps, saturation, the one-step delay.
     config = Config(samples=4, t_end=2.0, chunk=2, curve=cfg.Curve(samples=0),
@@ -189,15 +211,7 @@ def test_the_fmpy_master_gives_the_rust_masters_table(tmp_path):
     a = pq.read_table(rust / "runs.parquet").to_pylist()
     b = pq.read_table(fmpy / "runs.parquet").to_pylist()
     assert {r["h"] for r in a} == {1e-3, 2e-3} and {r["delay"] for r in a} == {0.0, 1.0}
-    for x, y in zip(a, b, strict=True):
-        assert (x["sample_id"], x["controller"], x["outcome"]) == (y["sample_id"], y["controller"], y["outcome"])
-        for k, v in x.items():
-            if isinstance(v, float) and math.isfinite(v) and k.split("_")[0] in (
-                    "late", "settling", "max", "total", "worst"):
-                # numpy's pairwise sums against the worker's running sums: last bits only
-                assert y[k] == pytest.approx(v, rel=1e-9, abs=1e-15), k
-            elif k not in ("message",):
-                assert y[k] == v or (isinstance(v, float) and math.isnan(v) and math.isnan(y[k])), k
+    _same_runs(a, b)
     # a worst case reruns by id through the fmpy master, with the table's metrics
     files = rerun(rust, 1, ["ftdsmc"])
     assert [f.name for f in files] == ["1-ftdsmc.csv", "1-ftdsmc-error.png"]
@@ -215,7 +229,32 @@ def test_bad_configurations_are_errors_naming_the_key(tmp_path):
         "[curve]\nsize = [0.1]\n": "curve.size: unknown key",
         "master = \"matlab\"\n": "master: must be one of rust, fmpy",
         "[fixed.plant]\nmass = 1.0\n": "fixed:",
-        "seed = \n": "not valid TOML",
+        # issue 16's axes
+        "[optional]\nthrusters = 1\n": "optional.thrusters: must be true or false",
+        "[optional]\nfailed_thruster = [9]\n": "optional.failed_thruster: must be a list of distinct thrusters 0..8",
+        "[optional]\nfailed_thruster = [1, 1]\n": "optional.failed_thruster: must be a list of distinct",
+        "[optional]\nfailure_probability = 0.0\n": "optional.failure_probability: must be in (0, 1]",
+        "[optional]\nfailed_thruster = [7]\n[fixed.thrusters]\nlayout = 2\n":
+            "optional.failed_thruster: fixed.thrusters.layout = 2 has thrusters 1..5",
+        "[fixed.thrusters]\ntau_lag = 0.0\n": "fixed.thrusters: set without the thruster FMU",
+        "[optional]\nthrusters = true\n[fixed.thrusters]\nlag = 0.0\n": "fixed: uuv_thrusters.fmu: no variable 'lag'",
+        "[fixed.pump]\nx = 1\n": "fixed.pump: unknown key (known: controller, plant, thrusters)",
+        "[optional.current]\nsped = [0.1, 0.2]\n": "optional.current.sped: unknown key",
+        "[optional.current]\nspeed = [0.5, 0.1]\n": "optional.current.speed: must be [low, high]",
+        "[optional.current]\nspeed = [-0.1, 0.1]\n": "optional.current.speed: must be [low, high] with 0.0 <=",
+        "[optional.current]\nheading = []\n": "optional.current.heading: must be [low, high]",
+        "[optional.current]\ndown = [1]\n": "optional.current.down: must be [low, high]",
+        "[optional.current]\ngm_std = [0.1, 0.05]\n": "optional.current.gm_std: must be [low, high]",
+        "[optional.current]\ngm_time_constant = 0\n": "optional.current.gm_time_constant: must be > 0",
+        "[optional]\ncurrent = 0.2\n": "optional.current: must be a table",
+        "[optional.noise]\nscale = [1.0]\n": "optional.noise.scale: must be [low, high]",
+        "[optional.noise]\neta_std = [0.1, 0.1]\n": "optional.noise.eta_std: must be 5 numbers",
+        "[optional.noise]\neta_dot_std = [0.1, 0.1, 0.1, 0.1, -0.1]\n":
+            "optional.noise.eta_dot_std: must be 5 numbers >= 0.0",
+        "[optional.noise]\neta_ddot_bias = [0.1, 0.1, 0.1, 0.1, \"x\"]\n":
+            "optional.noise.eta_ddot_bias: must be a finite number",
+        "[optional.noise]\nstd = 0.1\n": "optional.noise.std: unknown key",
+        "seed = \n": "not valid TOML",     # last: the command below reads this file
     }
     for text, msg in cases.items():
         f = tmp_path / "c.toml"
@@ -298,3 +337,171 @@ def test_a_campaign_on_an_existing_cluster_by_its_scheduler_address(reference, t
                 p.wait(timeout=30)
             except subprocess.TimeoutExpired:
                 p.kill()
+
+
+# ----------------------------------------------------------------------- issue 16's axes
+
+# Every new axis on (and the thruster FMU with a failed thruster on half of the samples).
+ISSUE16 = cfg.OptionalAxes(failed_thruster=(1, 2, 3, 4, 5, 6, 7, 8), failure_probability=0.5,
+                           current=cfg.Current(speed=(0.0, 0.3), down=(-0.02, 0.02), gm_std=(0.0, 0.05)),
+                           noise=cfg.Noise(scale=(0.0, 0.5)))
+NEW_AXES = ["current_speed", "current_heading", "current_down", "current_gm_std", "noise_scale", "thruster_failed"]
+
+
+def test_the_default_campaign_has_no_new_axis_and_its_requests_are_as_before(reference, plant_fmu,
+                                                                             controller_fmu):
+    # The design and the requests of the default configuration: the axes of issue 15, the
+    # request keys the worker took before (so the default campaign's results are unchanged).
+    names_ = [a.name for a in make_axes(Config(), plant_fmu)]
+    assert not set(NEW_AXES) & set(names_)
+    assert names_[-5:] == [f"eta_0[{i}]" for i in range(1, 6)]
+    reqs = requests(TINY, make_samples(TINY, plant_fmu), plant_fmu, controller_fmu)
+    assert all(set(r) == {"run", "t_end", "h", "coupling", "plant", "controller"} for r in reqs)
+    assert not any(k.startswith(("current", "seed", "eta_noise", "eta_bias")) for r in reqs for k in r["plant"])
+    # nor its outputs: no thruster FMU, no thruster column
+    assert set(json.loads((reference / "fmus.json").read_text())) == {"plant", "controller"}
+    assert "energy" not in _table(reference)[0] and not (reference / "failed_thrusters.csv").exists()
+
+
+def test_the_new_axes_are_sampled_and_reach_the_fmus_by_name(plant_fmu, controller_fmu, thrusters_fmu):
+    config = Config(samples=40, t_end=2.0, curve=cfg.Curve(samples=0), optional=ISSUE16)
+    ss = make_samples(config, plant_fmu)
+    assert [a.name for a in make_axes(config, plant_fmu)][-6:] == NEW_AXES
+    reqs = requests(config, ss, plant_fmu, controller_fmu, thrusters_fmu)
+    noise = config.optional.noise
+    for s, r in zip(ss, reqs[::2], strict=True):
+        v, p = s.values, r["plant"]
+        assert 0 <= v["current_speed"] <= 0.3 and 0 <= v["current_heading"] < 2 * math.pi
+        assert p["current[1]"] == v["current_speed"] * math.cos(v["current_heading"])
+        assert p["current[2]"] == v["current_speed"] * math.sin(v["current_heading"])
+        assert p["current[3]"] == v["current_down"] and abs(v["current_down"]) <= 0.02
+        assert p["current_gm_std[1]"] == p["current_gm_std[2]"] == v["current_gm_std"]
+        assert "current_gm_std[3]" not in p and p["current_gm_time_constant"] == 60.0
+        for ch in ("eta", "eta_dot", "eta_ddot"):
+            for i in range(5):
+                assert p[f"{ch}_noise_std[{i + 1}]"] == v["noise_scale"] * getattr(noise, f"{ch}_std")[i]
+                assert p[f"{ch}_bias[{i + 1}]"] == 0.0
+        # the sample's own seed drives the plant's random parts
+        assert p["seed"] == plant_seed(s.seed) and -2 ** 31 <= p["seed"] < 2 ** 31
+        assert (p["seed"] & 0xFFFFFFFF) == s.seed
+        assert r["measured"] is True
+        assert r["thrusters"] == {"thruster_failed": int(v["thruster_failed"])}
+        assert isinstance(r["thrusters"]["thruster_failed"], int)
+    # Latin hypercube: half of the samples fail a thruster, each of the 8 candidates 2 or 3 times
+    failed = [int(s.values["thruster_failed"]) for s in ss]
+    assert failed.count(0) == 20
+    assert all(2 <= failed.count(k) <= 3 for k in range(1, 9)), failed
+    # the thrusters alone, no failure axis: every run through the FMU, its parameters fixed
+    only = config.with_(optional={"thrusters": True},
+                        fixed={"thrusters": {"tau_lag": 0.02}, "plant": {}, "controller": {}})
+    r = requests(only, make_samples(only, plant_fmu), plant_fmu, controller_fmu, thrusters_fmu)[0]
+    assert r["thrusters"] == {"tau_lag": 0.02} and "measured" not in r and "seed" not in r["plant"]
+
+
+def _table(out: Path) -> list[dict]:
+    return pq.read_table(out / "runs.parquet").to_pylist()
+
+
+@pytest.fixture(scope="module")
+def issue16(tmp_path_factory) -> Path:
+    """Every new axis on: 16 main samples of 10 s, rust master."""
+    config = Config(samples=16, t_end=10.0, chunk=4, curve=cfg.Curve(samples=0), optional=ISSUE16)
+    s, out = _campaign(tmp_path_factory.mktemp("i16") / "c", config, workers=2)
+    assert s.complete and s.computed == s.runs == 32
+    return out
+
+
+def test_a_campaign_with_every_new_axis_records_and_analyses_them(issue16):
+    out = issue16
+    header = (out / "samples.csv").read_text().splitlines()[0].split(",")
+    assert header[-6:] == NEW_AXES
+    # the thruster FMU's sha256 joins the others' (what --resume checks)
+    assert set(json.loads((out / "fmus.json").read_text())) == {"plant", "controller", "thrusters"}
+    t = _table(out)
+    assert all(k in t[0] for k in (*NEW_AXES, "max_abs_thrust", "energy", "min_alpha"))
+    ok = [r for r in t if r["outcome"] == "ok"]
+    assert ok and all(math.isfinite(r["energy"]) and r["energy"] > 0 and 0 < r["min_alpha"] <= 1 for r in ok)
+    assert all(math.isnan(r["energy"]) for r in t if r["outcome"] != "ok")
+    for r in t:
+        if r["outcome"] == "discarded":      # capsized
+            assert "fmi2Discard" in r["message"]
+        elif r["outcome"] == "failed":
+            # capsizing with noise: the measured pitch beyond the controller's +-acos(1e-6)
+            assert "controller fmi2SetReal(eta, eta_dot, eta_ddot)" in r["message"], r["message"]
+            assert "`eta[4]` (vr 3)" in r["message"] and "outside" in r["message"], r["message"]
+    # the success rate per failed thruster, in the report and its CSV
+    report = (out / "report.md").read_text()
+    assert "## Failed thrusters" in report and "Optional axes: a current of [0.0, 0.3] m/s" in report
+    rows = (out / "failed_thrusters.csv").read_text().splitlines()
+    assert rows[0] == "controller,thruster_failed,runs,ok,discarded,failed,successes,p_success,ci_low,ci_high"
+    assert len(rows) == 1 + 2 * 9
+    for line in rows[1:]:
+        c, k, n, n_ok, n_disc, n_fail, succ = line.split(",")[:7]
+        sel = [r for r in t if r["controller"] == c and int(r["thruster_failed"]) == int(k)]
+        assert int(n) == len(sel) and int(n_ok) == sum(r["outcome"] == "ok" for r in sel)
+        assert int(n_disc) + int(n_ok) + int(n_fail) == len(sel) and int(succ) == sum(r["success"] for r in sel)
+        label = "none" if k == "0" else k
+        assert f"| {c.upper()} | {label} | {n} | {n_ok} | {n_disc} | {n_fail} |" in report
+    # the drivers: the new continuous inputs (and the current's components), not the category
+    from uuvfmu.campaign.analysis import drivers
+    names_ = {d.name for d in drivers(t, header[4:], "ftdsmc")}
+    assert {"current_speed", "current_heading", "current_down", "current_gm_std", "noise_scale",
+            "current[1]", "current[2]"} <= names_
+    assert "thruster_failed" not in names_ and "W - B" in names_
+
+
+def test_a_campaign_with_the_new_axes_is_deterministic(issue16, tmp_path):
+    # One worker, other chunks: the same table bit for bit (the noise and the Gauss-Markov
+    # current are the sample seeds').
+    config = load_config(issue16 / "config.toml")
+    s, out = _campaign(tmp_path / "c", config.with_(chunk=3), workers=1)
+    assert s.complete
+    _same_tables(issue16, out)
+
+
+def test_the_noise_and_the_current_change_the_runs(tmp_path, plant_fmu, controller_fmu):
+    # Measurement noise at the base specification: each run against the same request with the
+    # noise std zeroed, through the worker directly.
+    base = Config(samples=4, t_end=10.0, chunk=4, controllers=("ftdsmc",), curve=cfg.Curve(samples=0))
+    noisy = base.with_(optional={"noise": {"scale": [1.0, 1.0]}})
+    _, out = _campaign(tmp_path / "noisy", noisy, workers=1)
+    table = _table(out)
+    reqs = requests(noisy, make_samples(noisy, plant_fmu), plant_fmu, controller_fmu)
+    quiet = [{**r, "plant": {k: (0.0 if "noise_std" in k else v) for k, v in r["plant"].items()}} for r in reqs]
+    from uuvfmu.campaign.execute import Payload, _materialize, _RustMaster
+    m = _RustMaster(_materialize(Payload.of("rust", plant_fmu, controller_fmu)))
+    try:
+        loud, still = m.run(reqs), m.run(quiet)
+    finally:
+        assert m.proc.stdin is not None
+        m.proc.stdin.close()
+        m.proc.wait(timeout=30)
+    for x, y, row in zip(loud, still, table, strict=True):
+        assert x["outcome"] == y["outcome"] == row["outcome"] == "ok", (x["message"], y["message"])
+        assert x["metrics"]["late_rms"] == [row[f"late_rms_{ax}"] for ax in AXES]
+        # the base specification (1 cm and 2 mrad on eta, ...) costs FTDSMC much of its accuracy
+        assert max(x["metrics"]["late_rms"]) > 2 * max(y["metrics"]["late_rms"])
+        print(f"worst late RMS with noise {max(x['metrics']['late_rms']):.3e}, without "
+              f"{max(y['metrics']['late_rms']):.3e}")
+    # a constant current, every sample its own
+    cur = base.with_(optional={"current": {"speed": [0.1, 0.3]}})
+    _, c = _campaign(tmp_path / "current", cur, workers=1)
+    t = _table(c)
+    assert len({r["current_heading"] for r in t}) == 4 and all(r["outcome"] == "ok" for r in t)
+    assert all(0.1 <= r["current_speed"] <= 0.3 for r in t)
+
+
+def test_the_fmpy_master_gives_the_rust_masters_table_with_the_new_axes(tmp_path):
+    # Every new axis (and the issue-15 ones) through both masters: the same trajectories.
+    config = Config(samples=6, t_end=2.0, chunk=2, curve=cfg.Curve(samples=0),
+                    optional=cfg.OptionalAxes(h=(1e-3, 2e-3), delay=True, failed_thruster=(0, 2, 7),
+                                              current=cfg.Current(speed=(0.0, 0.3), gm_std=(0.0, 0.05)),
+                                              noise=cfg.Noise(scale=(0.0, 1.0))))
+    _, rust = _campaign(tmp_path / "rust", config, workers=1)
+    _, fmpy = _campaign(tmp_path / "fmpy", config.with_(master="fmpy"), workers=1)
+    a, b = _table(rust), _table(fmpy)
+    assert {r["thruster_failed"] for r in a} == {0.0, 2.0, 7.0} and {r["delay"] for r in a} == {0.0, 1.0}
+    _same_runs(a, b)
+    # a sample reruns by id through the fmpy master, with the thrusters and the noise
+    files = rerun(rust, 2, ["pd"])
+    assert [f.name for f in files] == ["2-pd.csv", "2-pd-error.png"]

@@ -1,16 +1,24 @@
-//! Issue 15: the campaign worker (`uuv_master::campaign`, behind `uuv-campaign-worker`) over the
-//! packaged FMI 2.0 FMUs. A perturbed vehicle's run gives the bits of the plain-Rust loop with
-//! the same perturbation; runs on kept instances (fmi2Reset), after a discarded run and after
-//! a refused parameter, give the bits of a first run; a capsizing run is `discarded` with the
-//! plant's message.
+//! Issues 15 and 16: the campaign worker (`uuv_master::campaign`, behind
+//! `uuv-campaign-worker`) over the packaged FMI 2.0 FMUs. A perturbed vehicle's run gives the
+//! bits of the plain-Rust loop with the same perturbation; runs on kept instances
+//! (fmi2Reset), after a discarded run and after a refused parameter, give the bits of a first
+//! run; a capsizing run is `discarded` with the plant's message. With the thruster FMU (issue
+//! 16) a run gives the bits of the three-FMU `ClosedLoop` (which tests/tests/thrusters_loop.rs
+//! checks against the plain-Rust library) and its thruster figures; with `measured` the
+//! controller gets the plant's noisy measurement and the metrics are those of the true error.
 
 use std::collections::BTreeMap;
 
+use fmu_host::alloc::{CountingAllocator, allocations};
 use serde_json::{Value, json};
-use uuv::control::{Controller, Ftdsmc, Pd};
-use uuv::sim::{SimConfig, simulate};
-use uuv_fmu_tests::{controller, fmu_path, plant};
+use uuv::control::{Controller, Ftdsmc, Pd, tracking_error};
+use uuv::sim::{MetricsAccumulator, SimConfig, SimResult, simulate};
+use uuv_fmu_tests::{ClosedLoop, Fmu, Instance, Packaged, controller, fmu_path, plant, thrusters};
 use uuv_master::campaign::{CouplingName, Outcome, RunReport, RunRequest, Worker};
+
+// Counts the host side's allocations (the worker's); the FMUs' own go through their libraries'.
+#[global_allocator]
+static ALLOC: CountingAllocator = CountingAllocator;
 
 fn worker() -> Worker {
     Worker::open(&fmu_path(plant::ID), &fmu_path(controller::ID)).unwrap()
@@ -27,7 +35,15 @@ fn request(run: &str, t_end: f64, plant: Value, controller: Value) -> RunRequest
         coupling: CouplingName::GaussSeidel,
         plant: map(plant),
         controller: map(controller),
+        ..RunRequest::default()
     }
+}
+
+/// `request` with the thruster FMU and its parameters.
+fn with_thrusters(mut r: RunRequest, params: Value) -> RunRequest {
+    r.thrusters_fmu = Some(fmu_path(thrusters::ID));
+    r.thrusters = params.as_object().unwrap().clone().into_iter().collect();
+    r
 }
 
 /// A vehicle other than the controller's nominal one, in the paper's scenario otherwise.
@@ -57,6 +73,7 @@ fn same_bits(a: &RunReport, b: &RunReport) {
     let (ma, mb) = (a.metrics.unwrap(), b.metrics.unwrap());
     // Bitwise: f64 == would let -0.0 and 0.0 pass, Debug shows every bit that differs.
     assert_eq!(format!("{ma:?}"), format!("{mb:?}"));
+    assert_eq!(format!("{:?}", a.thrusters), format!("{:?}", b.thrusters));
 }
 
 #[test]
@@ -147,4 +164,268 @@ fn a_one_step_delay_is_a_different_run_that_still_tracks() {
     let (gs, j) = (gs.metrics.unwrap(), j.metrics.unwrap());
     assert_ne!(gs.late_rms, j.late_rms);
     assert!(j.late_rms.iter().all(|x| *x < 1e-3), "{:?}", j.late_rms);
+}
+
+/// An initialized instance of `fmu` with `values` by name (Real, or Integer where the model
+/// description says so), as the worker sets them.
+fn instance_with(fmu: &Fmu, name: &str, values: &Value) -> Instance {
+    let i = fmu.instantiate(name);
+    i.expect_ok(i.enter_init(0.0, Some(20.0)), "enter init");
+    for (k, v) in values.as_object().unwrap() {
+        let vr = fmu.vr(k);
+        let s = match v.as_i64() {
+            Some(x) if v.is_i64() => i.set_integer(&[vr], &[x as i32]),
+            _ => i.set_real(&[vr], &[v.as_f64().unwrap()]),
+        };
+        i.expect_ok(s, k);
+    }
+    i.expect_ok(i.exit_init(), "exit init");
+    i
+}
+
+const THRUSTER_PLANT: fn() -> Value = || {
+    json!({"m": 13.2, "W": 125.0, "disturbance_scale": 1.3, "disturbance_phase": 5.5,
+           "current[1]": 0.15, "current[2]": -0.1, "eta_0[1]": 0.4})
+};
+
+#[test]
+fn a_thrusters_run_gives_the_three_fmu_loops_metrics_and_figures() {
+    let mut w = worker();
+    for (mode, params) in [
+        (1, json!({"thruster_failed": 2, "tau_lag": 0.02})),
+        (2, json!({})),
+    ] {
+        let req = with_thrusters(
+            request("t", 20.0, THRUSTER_PLANT(), json!({"mode": mode})),
+            params.clone(),
+        );
+        let r = w.run(&req);
+        assert_eq!(r.outcome, Outcome::Ok, "{:?}", r.message);
+        assert_eq!(r.steps, 20_000);
+
+        let p = instance_with(&Fmu::load(plant::ID), "plant", &THRUSTER_PLANT());
+        let c = instance_with(
+            &Fmu::load(controller::ID),
+            "controller",
+            &json!({"mode": mode}),
+        );
+        let t = instance_with(&Fmu::load(thrusters::ID), "thrusters", &params);
+        let run = ClosedLoop::new(p, c, 1e-3)
+            .with_thrusters(t)
+            .run_recorded(20_000)
+            .unwrap();
+        let want = SimResult {
+            samples: run.samples.clone(),
+        }
+        .metrics();
+        assert_eq!(format!("{:?}", r.metrics.unwrap()), format!("{want:?}"));
+        // The thruster figures, restated: max |thrust| and min alpha over t_0 .. t_N, the
+        // power of every stepped sample held over its step.
+        let tm = r.thrusters.expect("thruster figures");
+        let o = &run.thrusters;
+        assert_eq!(o.len(), 20_001);
+        let max_thrust = o
+            .iter()
+            .flat_map(|x| x.thrust)
+            .fold(0.0, |m: f64, x| m.max(x.abs()));
+        let min_alpha = o.iter().map(|x| x.alpha).fold(f64::INFINITY, f64::min);
+        let energy = o[..20_000].iter().map(|x| x.power).fold(0.0, |s, p| s + p) * 1e-3;
+        assert_eq!(tm.max_abs_thrust.to_bits(), max_thrust.to_bits());
+        assert_eq!(tm.min_alpha.to_bits(), min_alpha.to_bits());
+        assert_eq!(tm.energy.to_bits(), energy.to_bits());
+        assert!(tm.max_abs_thrust <= 51.49 && tm.energy > 0.0);
+        // Not the two-FMU run.
+        let direct = w.run(&request("d", 20.0, THRUSTER_PLANT(), json!({"mode": mode})));
+        assert!(direct.thrusters.is_none());
+        assert_ne!(
+            direct.metrics.unwrap().late_rms,
+            r.metrics.unwrap().late_rms
+        );
+    }
+}
+
+#[test]
+fn kept_thruster_instances_give_first_run_bits_after_discards_and_refusals() {
+    let a = with_thrusters(
+        request("a", 10.0, perturbed_plant(), json!({"mode": 1})),
+        json!({"thruster_failed": 2}),
+    );
+    let first = worker().run(&a);
+    assert_eq!(first.outcome, Outcome::Ok, "{:?}", first.message);
+    let plain = request("plain", 10.0, perturbed_plant(), json!({"mode": 2}));
+    let plain_first = worker().run(&plain);
+
+    let mut w = worker();
+    same_bits(&w.run(&plain), &plain_first);
+    same_bits(&w.run(&a), &first);
+    same_bits(&w.run(&plain), &plain_first);
+
+    // Thruster 5 failed: FTDSMC capsizes in pitch (README, "With thrusters").
+    let capsize = with_thrusters(
+        request("c", 10.0, json!({}), json!({"mode": 1})),
+        json!({"thruster_failed": 5}),
+    );
+    let r = w.run(&capsize);
+    assert_eq!(r.outcome, Outcome::Discarded, "{r:?}");
+    assert!(
+        r.message.as_deref().unwrap().contains("pitch theta"),
+        "{r:?}"
+    );
+    assert!(r.thrusters.is_none() && r.metrics.is_none());
+    same_bits(&w.run(&a), &first);
+
+    // The five-thruster layout has no thruster 7: the FMU refuses it at initialization.
+    let refused = w.run(&with_thrusters(
+        request("r", 1.0, json!({}), json!({})),
+        json!({"layout": 2, "thruster_failed": 7}),
+    ));
+    assert_eq!(refused.outcome, Outcome::Failed);
+    let msg = refused.message.unwrap();
+    assert!(
+        msg.contains("thrusters fmi2ExitInitializationMode") && msg.contains("thruster_failed"),
+        "{msg}"
+    );
+    let mistyped = w.run(&with_thrusters(
+        request("m", 1.0, json!({}), json!({})),
+        json!({"layout": 1.5}),
+    ));
+    assert!(
+        mistyped
+            .message
+            .unwrap()
+            .contains("thrusters 'layout' takes a 32-bit integer")
+    );
+    let mut orphan = request("o", 1.0, json!({}), json!({}));
+    orphan.thrusters = [("tau_lag".to_string(), json!(0.0))].into_iter().collect();
+    assert!(
+        w.run(&orphan)
+            .message
+            .unwrap()
+            .contains("without thrusters_fmu")
+    );
+    let mut missing = with_thrusters(request("x", 1.0, json!({}), json!({})), json!({}));
+    missing.thrusters_fmu = Some("/nonexistent/uuv_thrusters.fmu".into());
+    let r = w.run(&missing);
+    assert_eq!(r.outcome, Outcome::Failed);
+    assert!(r.message.unwrap().starts_with("thrusters_fmu: "));
+    same_bits(&w.run(&a), &first);
+    same_bits(&w.run(&plain), &plain_first);
+}
+
+/// The plant's eta noise and bias, and its seed.
+fn noisy_plant(std: f64, bias: f64, seed: i64) -> Value {
+    let mut v = perturbed_plant();
+    let o = v.as_object_mut().unwrap();
+    o.insert("seed".into(), json!(seed));
+    for i in 1..=5 {
+        o.insert(format!("eta_noise_std[{i}]"), json!(std));
+        o.insert(format!("eta_bias[{i}]"), json!(bias));
+        o.insert(format!("eta_dot_noise_std[{i}]"), json!(std));
+    }
+    v
+}
+
+#[test]
+fn a_measured_run_feeds_the_noise_to_the_controller_and_scores_the_true_error() {
+    let mut w = worker();
+    let measured = |plant: Value| RunRequest {
+        measured: true,
+        ..request("n", 20.0, plant, json!({"mode": 1}))
+    };
+    // No noise: the measurement is the truth, the true error the controller's e: the same
+    // bits as the unmeasured run.
+    let plain = w.run(&request(
+        "p",
+        20.0,
+        noisy_plant(0.0, 0.0, 1),
+        json!({"mode": 1}),
+    ));
+    same_bits(&w.run(&measured(noisy_plant(0.0, 0.0, 1))), &plain);
+
+    // Noise: the metrics are those of eta - eta_d on the true eta, folded from the same loop
+    // through the C ABI (controller wired to eta_meas).
+    let noisy = noisy_plant(1e-4, 2e-4, 11);
+    let r = w.run(&measured(noisy.clone()));
+    assert_eq!(r.outcome, Outcome::Ok, "{:?}", r.message);
+    let p = instance_with(&Fmu::load(plant::ID), "plant", &noisy);
+    let c = instance_with(
+        &Fmu::load(controller::ID),
+        "controller",
+        &json!({"mode": 1}),
+    );
+    let mut lp = ClosedLoop::new(p, c, 1e-3).with_measured(plant::vr::ETA_MEAS);
+    let samples = lp.run(20_000).unwrap();
+    let mut truth = MetricsAccumulator::new(20.0);
+    let mut controllers = MetricsAccumulator::new(20.0);
+    for s in &samples {
+        controllers.push(s);
+        let mut t = *s;
+        t.control.e = tracking_error(&s.plant.eta, &s.control.eta_d);
+        truth.push(&t);
+    }
+    let m = r.metrics.unwrap();
+    assert_eq!(format!("{m:?}"), format!("{:?}", truth.metrics()));
+    // The controller's own e carries the bias and noise; the true error does not.
+    let own = controllers.metrics();
+    assert_ne!(own.late_rms, m.late_rms);
+    assert_ne!(m.late_rms, plain.metrics.unwrap().late_rms);
+    // The seed makes it: the same request, the same bits; another seed, another run.
+    same_bits(&w.run(&measured(noisy.clone())), &r);
+    let other = w.run(&measured(noisy_plant(1e-4, 2e-4, 12)));
+    assert_ne!(other.metrics.unwrap().late_rms, m.late_rms);
+    // With the thrusters too.
+    let t = w.run(&with_thrusters(measured(noisy.clone()), json!({})));
+    assert_eq!(t.outcome, Outcome::Ok, "{:?}", t.message);
+    assert!(t.thrusters.is_some());
+}
+
+#[test]
+fn a_measured_run_needs_the_plants_measured_block() {
+    // A plant FMU without eta_meas (here: the controller FMU passed as the plant, which has
+    // none) is refused by name before any step.
+    let mut w = Worker::open(&fmu_path(controller::ID), &fmu_path(controller::ID)).unwrap();
+    let r = w.run(&RunRequest {
+        measured: true,
+        ..request("x", 1.0, json!({}), json!({}))
+    });
+    assert_eq!(r.outcome, Outcome::Failed);
+    assert_eq!(
+        r.message.as_deref(),
+        Some("measured: the plant has no variable 'eta_meas[1]' (no measured outputs)")
+    );
+    assert_eq!(r.steps, 0);
+}
+
+#[test]
+fn a_runs_allocations_do_not_grow_with_its_steps() {
+    // On kept instances, a run of 20,000 steps allocates what a run of 2,000 does (set-up and
+    // report): nothing per step, with the thrusters and the measured outputs too.
+    let mut w = worker();
+    let plant = noisy_plant(1e-4, 0.0, 3);
+    for thrusters in [false, true] {
+        let req = |t_end: f64| {
+            let r = RunRequest {
+                measured: true,
+                ..request("a", t_end, plant.clone(), json!({"mode": 1}))
+            };
+            if thrusters {
+                with_thrusters(r, json!({"thruster_failed": 1}))
+            } else {
+                r
+            }
+        };
+        let (short, long) = (req(2.0), req(20.0));
+        assert_eq!(w.run(&short).outcome, Outcome::Ok);
+        let count = |w: &mut Worker, r: &RunRequest| {
+            let before = allocations();
+            let rep = w.run(r);
+            assert_eq!(rep.outcome, Outcome::Ok, "{:?}", rep.message);
+            allocations() - before
+        };
+        let (a, b) = (count(&mut w, &short), count(&mut w, &long));
+        assert_eq!(
+            a, b,
+            "thrusters = {thrusters}: {a} allocations in 2 s, {b} in 20 s"
+        );
+    }
 }

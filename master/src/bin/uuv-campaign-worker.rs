@@ -1,4 +1,4 @@
-//! `uuv-campaign-worker`: the campaign's closed-loop runs through two packaged FMI 2.0 FMUs,
+//! `uuv-campaign-worker`: the campaign's closed-loop runs through the packaged FMI 2.0 FMUs,
 //! one JSON line in, one JSON line out (`uuv_master::campaign`). `uuvfmu campaign` starts one
 //! per Dask worker and keeps it for the worker's life, so the FMUs are unpacked and loaded
 //! once and every run starts from `fmi2Reset`.
@@ -9,6 +9,11 @@
 //!            "controller": {"mode": 1}}                               (one request a line)
 //!   stdout: {"run": "17/ftdsmc", "outcome": "ok", "metrics": {...}, ...}   (one report a line)
 //! ```
+//!
+//! A request may add the thruster FMU between the controller and the plant,
+//! `"thrusters_fmu": "/path/uuv_thrusters.fmu", "thrusters": {"thruster_failed": 3}` (its
+//! report then has `"thrusters": {"max_abs_thrust": ..., "energy": ..., "min_alpha": ...}`),
+//! and `"measured": true` to feed the controller the plant's measured outputs.
 //!
 //! It exits when stdin closes (its Dask worker ended). A line that is not a request gets a
 //! report with run "" and outcome "failed" naming the error.
@@ -50,6 +55,7 @@ fn main() -> ExitCode {
                 steps: 0,
                 metrics: None,
                 wall_time: 0.0,
+                thrusters: None,
             },
         };
         let text = serde_json::to_string(&report).expect("a report serializes");

@@ -61,7 +61,8 @@ def _prepare(config: Config | None, out: Path, resume: bool) -> Config:
             raise ConfigError(f"{out} already holds a campaign: continue it with --resume, or choose "
                               f"another --out")
         have = cfg.load(stored)
-        if config is not None and config != have:
+        # (normalized: a Config made in code may leave out a [fixed.*] table the file has)
+        if config is not None and cfg.from_dict(cfg.to_dict(config)) != have:
             raise ConfigError(f"{stored} differs from the given configuration: a campaign is resumed "
                               f"with its own configuration (leave out --config, or choose another --out)")
         return have
@@ -74,25 +75,29 @@ def _prepare(config: Config | None, out: Path, resume: bool) -> Config:
 
 
 def requests(config: Config, samples: Sequence[smp.Sample], plant_fmu: PathArg,
-             controller_fmu: PathArg) -> list[dict[str, Any]]:
+             controller_fmu: PathArg, thrusters_fmu: PathArg | None = None) -> list[dict[str, Any]]:
     """Every run of the campaign (sample by sample, each controller); a `fixed` name the FMU
-    does not have is a ConfigError naming it."""
+    does not have is a ConfigError naming it (so is an optional axis the plant FMU has no
+    parameters for)."""
     try:
-        return [smp.request(config, s, c, plant_fmu, controller_fmu)
+        return [smp.request(config, s, c, plant_fmu, controller_fmu, thrusters_fmu)
                 for s in samples for c in config.controllers]
     except KeyError as e:
         raise ConfigError(f"fixed: {e.args[0]}") from None
 
 
-def _fmu_digests(plant: Path, ctrl: Path) -> dict[str, str]:
-    return {"plant": hashlib.sha256(plant.read_bytes()).hexdigest(),
-            "controller": hashlib.sha256(ctrl.read_bytes()).hexdigest()}
+def _fmu_digests(plant: Path, ctrl: Path, thrusters: Path | None = None) -> dict[str, str]:
+    d = {"plant": hashlib.sha256(plant.read_bytes()).hexdigest(),
+         "controller": hashlib.sha256(ctrl.read_bytes()).hexdigest()}
+    if thrusters is not None:
+        d["thrusters"] = hashlib.sha256(thrusters.read_bytes()).hexdigest()
+    return d
 
 
-def _check_fmus(out: Path, plant: Path, ctrl: Path) -> None:
+def _check_fmus(out: Path, plant: Path, ctrl: Path, thrusters: Path | None = None) -> None:
     """Records the FMUs' sha256 with a new campaign; a resumed one must run the same FMUs,
     or its table would mix two models."""
-    have = _fmu_digests(plant, ctrl)
+    have = _fmu_digests(plant, ctrl, thrusters)
     f = out / FMUS_FILE
     if not f.is_file():
         f.write_text(json.dumps(have, indent=2) + "\n")
@@ -117,24 +122,26 @@ def _write_samples(path: Path, samples: Sequence[smp.Sample]) -> None:
 def run_campaign(config: Config | None, out: PathArg, *, resume: bool = False,
                  scheduler: str | None = None, workers: int = 2, client: Any = None,
                  progress: bool = True, on_chunk: Callable[[int], None] | None = None,
-                 plant_fmu: PathArg | None = None, controller_fmu: PathArg | None = None) -> Summary:
+                 plant_fmu: PathArg | None = None, controller_fmu: PathArg | None = None,
+                 thrusters_fmu: PathArg | None = None) -> Summary:
     """Runs (or, with resume, continues) the campaign `config` in the folder `out`, then
     writes its tables, figures and report once every run is recorded.
 
     config: None = the defaults (or, resuming, the folder's config.toml). scheduler: the
     address of an existing Dask scheduler; else `client` (a dask.distributed.Client); else a
     LocalCluster of `workers` processes. The FMUs default to the packaged FMI 2.0 ones
-    (target/fmu). Ctrl-C stops it cleanly: the finished runs stay in runs.jsonl and the
-    Summary says interrupted."""
+    (target/fmu; the thruster FMU only when the configuration puts it in the loop). Ctrl-C
+    stops it cleanly: the finished runs stay in runs.jsonl and the Summary says interrupted."""
     out = Path(out)
     config = _prepare(config, out, resume)
     plant = Path(plant_fmu) if plant_fmu else fmus.plant()
     ctrl = Path(controller_fmu) if controller_fmu else fmus.controller()
+    thr = _thrusters_fmu(config, thrusters_fmu)
     samples = smp.samples(config, plant)
-    reqs = requests(config, samples, plant, ctrl)
-    _check_fmus(out, plant, ctrl)
+    reqs = requests(config, samples, plant, ctrl, thr)
+    _check_fmus(out, plant, ctrl, thr)
     _write_samples(out / "samples.csv", samples)
-    ex: Execution = execute(config, reqs, out / RUNS_FILE, Payload.of(config.master, plant, ctrl),
+    ex: Execution = execute(config, reqs, out / RUNS_FILE, Payload.of(config.master, plant, ctrl, thr),
                             client=client, scheduler=scheduler, workers=workers, progress=progress,
                             on_chunk=on_chunk)
     records = read_records(out / RUNS_FILE)
@@ -150,10 +157,18 @@ def run_campaign(config: Config | None, out: PathArg, *, resume: bool = False,
                    wall_time=ex.wall_time, workers=ex.workers)
 
 
+def _thrusters_fmu(config: Config, given: PathArg | None) -> Path | None:
+    """The thruster FMU of a campaign that puts it in the loop (None otherwise)."""
+    if not config.optional.uses_thrusters:
+        return None
+    return Path(given) if given else fmus.thrusters()
+
+
 def rerun(out: PathArg, sample_id: int, controllers: Sequence[str] | None = None) -> list[Path]:
     """Reruns sample `sample_id` of the campaign in `out` through the fmpy master, recording
-    the trajectory: <out>/rerun/<id>-<controller>.csv and its error figure. Prints its metrics
-    next to the table's. Returns the files written."""
+    the trajectory: <out>/rerun/<id>-<controller>.csv and its error figure (with the thruster
+    FMU, and the controller on the measured outputs, when the campaign had them). Prints its
+    metrics next to the table's. Returns the files written."""
     from fmpy.fmi1 import FMICallException
 
     from .. import results
@@ -161,22 +176,25 @@ def rerun(out: PathArg, sample_id: int, controllers: Sequence[str] | None = None
     out = Path(out)
     config = cfg.load(out / CONFIG_FILE)
     plant, ctrl = fmus.plant(), fmus.controller()
+    thr = _thrusters_fmu(config, None)
     samples = smp.samples(config, plant)
     if not 0 <= sample_id < len(samples):
         raise ValueError(f"sample_id {sample_id}: the campaign has samples 0..{len(samples) - 1}")
-    if (out / FMUS_FILE).is_file() and json.loads((out / FMUS_FILE).read_text()) != _fmu_digests(plant, ctrl):
+    if (out / FMUS_FILE).is_file() and json.loads((out / FMUS_FILE).read_text()) != _fmu_digests(plant, ctrl, thr):
         print(f"warning: the FMUs in {plant.parent} are not the ones this campaign ran ({out / FMUS_FILE})")
     records = read_records(out / RUNS_FILE)
     d = out / "rerun"
     d.mkdir(exist_ok=True)
     written = []
     for c in controllers or config.controllers:
-        req = smp.request(config, samples[sample_id], c, plant, ctrl)
+        req = smp.request(config, samples[sample_id], c, plant, ctrl, thr)
         rec = records.get(req["run"])
         try:
             r = run_closed_loop(plant, ctrl, cfg.CONTROLLERS[c], t_end=req["t_end"], h=req["h"],
                                 params={"plant": req["plant"], "controller": req["controller"]},
-                                scenario=False, coupling=req["coupling"])
+                                scenario=False, coupling=req["coupling"],
+                                thrusters_fmu=thr, thruster_params=req.get("thrusters"),
+                                measured=bool(req.get("measured")))
         except FMICallException as e:
             print(f"sample {sample_id} {c.upper()}: {e} (campaign table: "
                   f"{rec['outcome'] + ': ' + str(rec['message']) if rec else 'not run'})")

@@ -7,6 +7,8 @@
                            first, then by worst_late_rms), with their parameters
   robustness.csv           per controller and size: runs, successes, P(success), its 95 %
                            Clopper-Pearson interval
+  failed_thrusters.csv     (with the failed-thruster axis) per controller and failed thruster
+                           (0 = none) over the main stage: runs, outcomes, P(success), interval
   ecdf.png, drivers.png, robustness.png, report.md
 """
 from __future__ import annotations
@@ -22,8 +24,8 @@ import numpy as np
 
 from .. import AXES
 from .config import Config
-from .execute import Record, flat
-from .samples import Sample, run_id
+from .execute import THRUSTER_METRICS, Record, flat
+from .samples import CATEGORICAL, Sample, run_id
 
 Row = dict[str, Any]
 
@@ -31,13 +33,14 @@ Row = dict[str, Any]
 def rows(config: Config, samples: Sequence[Sample], records: dict[str, Record]) -> list[Row]:
     """The per-run table, one row per (sample, controller) in that order."""
     out: list[Row] = []
+    thrusters = config.optional.uses_thrusters
     for s in samples:
         for ctrl in config.controllers:
             r = records[run_id(s.id, ctrl)]
             row: Row = {"sample_id": s.id, "stage": s.stage, "size": s.size, "seed": s.seed,
                         **s.values, "controller": ctrl, "outcome": r["outcome"],
                         "message": r["message"] or "", "steps": r["steps"] if r["steps"] is not None else -1}
-            row.update(flat(r))
+            row.update(flat(r, thrusters))
             row["success"] = bool(r["outcome"] == "ok" and all(
                 row[f"late_rms_{ax}"] < config.bound for ax in AXES))
             out.append(row)
@@ -101,6 +104,12 @@ def parameter_names(samples: Sequence[Sample]) -> list[str]:
     return list(samples[0].values) if samples else []
 
 
+def driver_names(params: Sequence[str]) -> list[str]:
+    """The sampled values the drivers rank: every one but the categorical (thruster_failed,
+    which the report breaks down instead: `by_failed_thruster`)."""
+    return [p for p in params if p not in CATEGORICAL]
+
+
 def _badness(sel: Sequence[Row]) -> np.ndarray:
     """log10 of the worst-axis late RMS; a run that did not end OK counts as 10x the worst."""
     y = np.array([r["worst_late_rms"] if r["outcome"] == "ok" else math.nan for r in sel])
@@ -109,10 +118,14 @@ def _badness(sel: Sequence[Row]) -> np.ndarray:
 
 
 def _driver_inputs(sel: Sequence[Row], params: Sequence[str]) -> dict[str, np.ndarray]:
-    x = {p: np.array([r[p] for r in sel], dtype=float) for p in params}
+    x = {p: np.array([r[p] for r in sel], dtype=float) for p in driver_names(params)}
     if "W" in x and "B" in x:
         # the net weight: what a controller without integral action must hold in heave
         x["W - B"] = x["W"] - x["B"]
+    if "current_speed" in x and "current_heading" in x:
+        # the current's north and east components (the plant's current[1], current[2])
+        x["current[1]"] = x["current_speed"] * np.cos(x["current_heading"])
+        x["current[2]"] = x["current_speed"] * np.sin(x["current_heading"])
     return x
 
 
@@ -148,6 +161,42 @@ def drivers(table: Sequence[Row], params: Sequence[str], controller: str) -> lis
         rho = 0.0 if np.ptp(x) == 0 or np.ptp(y) == 0 else float(spearmanr(x, y).statistic)
         out.append(Driver(name, first_order_index(x, y), rho))
     return sorted(out, key=lambda d: (-d.sobol, d.name))
+
+
+@dataclass(frozen=True)
+class FailedThruster:
+    controller: str
+    thruster: int         # 0 = none failed
+    runs: int
+    ok: int
+    discarded: int
+    failed: int
+    successes: int
+    low: float
+    high: float
+
+    @property
+    def p(self) -> float:
+        return self.successes / self.runs if self.runs else math.nan
+
+
+def by_failed_thruster(config: Config, table: Sequence[Row]) -> list[FailedThruster]:
+    """Per controller and failed thruster (0 = none; the sampled categories only), over the
+    main stage: the outcomes and P(success) with its 95 % Clopper-Pearson interval."""
+    if not config.optional.failed_thruster:
+        return []
+    out = []
+    cats = sorted({0, *config.optional.failed_thruster} if config.optional.failure_probability < 1
+                  else set(config.optional.failed_thruster))
+    for c in config.controllers:
+        for k in cats:
+            sel = [r for r in table if r["controller"] == c and r["stage"] == "main"
+                   and int(r["thruster_failed"]) == k]
+            n = {o: sum(r["outcome"] == o for r in sel) for o in ("ok", "discarded", "failed")}
+            succ = sum(r["success"] for r in sel)
+            lo, hi = clopper_pearson(succ, len(sel))
+            out.append(FailedThruster(c, k, len(sel), n["ok"], n["discarded"], n["failed"], succ, lo, hi))
+    return out
 
 
 def worst_cases(table: Sequence[Row], controller: str, n: int = 10) -> list[Row]:
@@ -260,9 +309,50 @@ def headline(config: Config, table: Sequence[Row], curve: Sequence[Proportion]) 
     return "\n".join(lines)
 
 
+def _optional_text(config: Config) -> str:
+    """The optional axes that are on, in words ("" when none)."""
+    o = config.optional
+    parts = []
+    if o.h:
+        parts.append(f"communication step one of {list(o.h)} s")
+    if o.saturation:
+        parts.append(f"saturation at {list(o.saturation)} x tau_max_base")
+    if o.delay:
+        parts.append("a one-step coupling delay on half of the samples")
+    c = o.current
+    if c.speed:
+        parts.append(f"a current of {list(c.speed)} m/s towards a heading in "
+                     f"[{c.heading[0]:.3g}, {c.heading[1]:.3g}] rad")
+    if c.down:
+        parts.append(f"a vertical current in {list(c.down)} m/s")
+    if c.gm_std:
+        parts.append(f"a Gauss-Markov current of std {list(c.gm_std)} m/s north and east "
+                     f"(time constant {c.gm_time_constant:g} s)")
+    if o.noise.scale:
+        parts.append(f"measurement noise at {list(o.noise.scale)} x the base specification (the controller "
+                     f"gets the plant's measured outputs; the metrics are of the true error)")
+    if o.failed_thruster:
+        parts.append(f"the thruster FMU with one of thrusters {list(o.failed_thruster)} failed on "
+                     f"{o.failure_probability:.0%} of the samples")
+    elif o.thrusters:
+        parts.append("the thruster FMU between the controller and the plant")
+    return ("Optional axes: " + "; ".join(parts) + ".") if parts else ""
+
+
+def failed_thruster_table(rows: Sequence[FailedThruster]) -> list[str]:
+    lines = ["| controller | failed thruster | runs | ok | discarded | failed | P(success) [95 % CI] |",
+             "|---|---|---|---|---|---|---|"]
+    for f in rows:
+        p = "-" if not f.runs else f"{f.successes}/{f.runs} = {f.p:.3f} [{f.low:.3f}, {f.high:.3f}]"
+        lines.append(f"| {f.controller.upper()} | {f.thruster or 'none'} | {f.runs} | {f.ok} | {f.discarded} | "
+                     f"{f.failed} | {p} |")
+    return lines
+
+
 def report(config: Config, table: Sequence[Row], params: Sequence[str], curve: Sequence[Proportion],
            execution: dict[str, Any]) -> str:
     n_main = sum(r["stage"] == "main" for r in table) // max(1, len(config.controllers))
+    optional = _optional_text(config)
     md = [f"# Robustness campaign: {', '.join(c.upper() for c in config.controllers)}", "",
           f"{n_main} perturbed vehicles (every vehicle parameter within +-{config.perturbation.size:.0%} of "
           f"the controller's nominal BlueROV2 Heavy model; disturbance scale in "
@@ -271,6 +361,7 @@ def report(config: Config, table: Sequence[Row], params: Sequence[str], curve: S
           f"initial position within +-{config.perturbation.position} m, attitude within "
           f"+-{config.perturbation.attitude} rad), {config.t_end:g} s at h = {config.h:g} s, seed {config.seed}. "
           f"Success: late RMS of e (t >= t_end / 2) below {config.bound:g} on every axis.", "",
+          *([optional, ""] if optional else []),
           "## Headline", "", headline(config, table, curve), "",
           "The breaking point is the smallest perturbation size of the robustness curve whose "
           "estimated success probability is below 95 %.", "",
@@ -279,7 +370,8 @@ def report(config: Config, table: Sequence[Row], params: Sequence[str], curve: S
           "| controller | size | P(success) [95 % CI] |", "|---|---|---|"]
     md += [f"| {p.controller.upper()} | {p.size:.0%} | {_fmt_p(p)} |" for p in curve]
     md += ["", "![robustness](robustness.png)", "", "## What drives the worst cases", "",
-           "Per sampled parameter (and the net weight W - B): the share of the variance of "
+           "Per sampled parameter (and the net weight W - B; with a current, its north and east components "
+           "current[1], current[2]; not the failed thruster, a category): the share of the variance of "
            "log10(worst-axis late RMS) it explains alone (first-order Sobol index, given-data "
            "estimator over the main stage; runs that did not end OK count as 10x the worst), and "
            "the Spearman rank correlation (its sign: > 0, larger values track worse).", ""]
@@ -287,7 +379,13 @@ def report(config: Config, table: Sequence[Row], params: Sequence[str], curve: S
         d = drivers(table, params, c)[:5]
         md.append(f"- {c.upper()}: " + ", ".join(f"`{x.name}` S1 = {x.sobol:.2f} (rho {x.spearman:+.2f})"
                                                 for x in d))
-    md += ["", "![drivers](drivers.png)", "", "## Worst cases", "",
+    md += ["", "![drivers](drivers.png)", ""]
+    failed = by_failed_thruster(config, table)
+    if failed:
+        md += ["## Failed thrusters", "",
+               "The failed thruster is a category, not a quantity: not among the drivers above. Per "
+               "thruster (none: no failure), over the main stage:", "", *failed_thruster_table(failed), ""]
+    md += ["## Worst cases", "",
            "Rerun one with `uuvfmu rerun <this folder> <sample_id>` (trajectory CSV and figures).", ""]
     for c in config.controllers:
         md += [f"### {c.upper()}", "", "| sample_id | outcome | worst-axis late RMS | message |", "|---|---|---|---|"]
@@ -314,8 +412,18 @@ def write_outputs(out: Path, config: Config, samples: Sequence[Sample], records:
         w.writerow(["controller", "size", "runs", "successes", "p_success", "ci_low", "ci_high"])
         for p in curve:
             w.writerow([p.controller, p.size, p.runs, p.successes, f"{p.p:.6f}", f"{p.low:.6f}", f"{p.high:.6f}"])
+    failed = by_failed_thruster(config, table)
+    if failed:
+        with open(out / "failed_thrusters.csv", "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["controller", "thruster_failed", "runs", "ok", "discarded", "failed", "successes",
+                        "p_success", "ci_low", "ci_high"])
+            for ft in failed:
+                w.writerow([ft.controller, ft.thruster, ft.runs, ft.ok, ft.discarded, ft.failed, ft.successes,
+                            f"{ft.p:.6f}", f"{ft.low:.6f}", f"{ft.high:.6f}"])
     with open(out / "worst_cases.csv", "w", newline="") as f:
-        keys = ["controller", "sample_id", "outcome", "worst_late_rms", "message", *params]
+        keys = ["controller", "sample_id", "outcome", "worst_late_rms", "message", *params,
+                *(THRUSTER_METRICS if config.optional.uses_thrusters else ())]
         w = csv.writer(f)
         w.writerow(keys)
         for c in config.controllers:

@@ -17,6 +17,9 @@ from .. import PathArg
 
 CONTROLLERS = {"ftdsmc": 1, "pd": 2}   # name -> the controller FMU's `mode`
 MASTERS = ("rust", "fmpy")
+COMPONENTS = ("plant", "controller", "thrusters")   # the [fixed.*] tables
+# The thruster FMU's `thruster_failed` range (the BlueROV2 Heavy has 8; 0 = none).
+MAX_THRUSTERS = 8
 # The plant parameters a campaign may perturb (relative to the controller's nominal model,
 # the BlueROV2 Heavy data that both FMUs start from). Vectors are perturbed element by element.
 VEHICLE = ("m", "Iy", "Iz", "added_mass", "d_lin", "d_quad", "W", "B", "zb")
@@ -40,6 +43,45 @@ class Perturbation:
 
 
 @dataclass(frozen=True)
+class Current:
+    """The ocean current (the plant's `current[1..3]`, earth frame NED, and its Gauss-Markov
+    part), off by default (empty ranges)."""
+    # [low, high] horizontal speed [m/s], in the direction `heading`
+    speed: tuple[float, ...] = ()
+    # [low, high] direction the water flows to [rad], from north (0) towards east (pi / 2):
+    # current[1] = speed cos(heading), current[2] = speed sin(heading); with `speed` only
+    heading: tuple[float, float] = (0.0, 2.0 * math.pi)
+    # [low, high] vertical component current[3] [m/s, positive down]
+    down: tuple[float, ...] = ()
+    # [low, high] stationary std of the Gauss-Markov current [m/s], on the north and east
+    # axes (current_gm_std[1..2]; [3] stays the plant's, 0 unless fixed)
+    gm_std: tuple[float, ...] = ()
+    # its time constant [s] (current_gm_time_constant), set with gm_std
+    gm_time_constant: float = 60.0
+
+
+@dataclass(frozen=True)
+class Noise:
+    """Measurement noise: a factor in `scale` on a base specification (white-noise std and
+    constant bias per channel of eta, eta_dot, eta_ddot: the plant's `*_noise_std[1..5]`,
+    `*_bias[1..5]`); off by default (empty scale). With it the controller gets the plant's
+    measured outputs (eta_meas, ...), the metrics are of the true error, and the plant's `seed`
+    is the sample's. The base stds are uuvfmu.scenario.NAVIGATION_NOISE (docs/MODEL.md,
+    "Measurement noise"), the biases 0."""
+    scale: tuple[float, ...] = ()
+    # [m, m, m, rad, rad], [m/s, ..., rad/s], [m/s2, ..., rad/s2]
+    eta_std: tuple[float, ...] = (0.02, 0.02, 0.002, 0.002, 0.005)
+    eta_bias: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0, 0.0)
+    eta_dot_std: tuple[float, ...] = (0.01, 0.01, 0.005, 0.002, 0.002)
+    eta_dot_bias: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0, 0.0)
+    eta_ddot_std: tuple[float, ...] = (0.05, 0.05, 0.05, 0.01, 0.01)
+    eta_ddot_bias: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0, 0.0)
+
+
+NOISE_CHANNELS = ("eta", "eta_dot", "eta_ddot")
+
+
+@dataclass(frozen=True)
 class OptionalAxes:
     """Extra axes, off by default (empty / false)."""
     # communication steps to choose from [s] (each must divide t_end)
@@ -49,6 +91,18 @@ class OptionalAxes:
     tau_max_base: tuple[float, ...] = (20.0, 60.0, 80.0, 10.0, 8.0)
     # one-step coupling delay (Jacobi exchange) on half of the samples
     delay: bool = False
+    # every run through the thruster FMU (controller -> uuv_thrusters -> plant)
+    thrusters: bool = False
+    # candidate failed thrusters (1..8; 0 = none): a sample fails one of them with probability
+    # failure_probability, each equally likely; implies thrusters
+    failed_thruster: tuple[int, ...] = ()
+    failure_probability: float = 1.0
+    current: Current = field(default_factory=Current)
+    noise: Noise = field(default_factory=Noise)
+
+    @property
+    def uses_thrusters(self) -> bool:
+        return self.thrusters or bool(self.failed_thruster)
 
 
 @dataclass(frozen=True)
@@ -73,9 +127,10 @@ class Config:
     perturbation: Perturbation = field(default_factory=Perturbation)
     optional: OptionalAxes = field(default_factory=OptionalAxes)
     curve: Curve = field(default_factory=Curve)
-    # parameter values every run gets, by FMU variable name: {"plant": {"zb": 0.05}, ...}
+    # parameter values every run gets, by FMU variable name: {"plant": {"zb": 0.05}, ...};
+    # "thrusters" applies with the thruster FMU in the loop
     fixed: Mapping[str, Mapping[str, float | int | bool]] = field(
-        default_factory=lambda: {"plant": {}, "controller": {}})
+        default_factory=lambda: {"plant": {}, "controller": {}, "thrusters": {}})
 
     def with_(self, **changes: Any) -> Config:
         """A copy with top-level keys changed (and checked)."""
@@ -107,6 +162,20 @@ def _range(key: str, v: object, lo: float = -math.inf, hi: float = math.inf) -> 
     return a, b
 
 
+def _optional_range(key: str, v: object, lo: float = -math.inf, hi: float = math.inf) -> tuple[float, ...]:
+    """[] (off) or [low, high]."""
+    return () if v == [] or v == () else _range(key, v, lo, hi)
+
+
+def _vector(key: str, v: object, n: int, lo: float = -math.inf) -> tuple[float, ...]:
+    if not isinstance(v, (list, tuple)) or len(v) != n:
+        raise _err(key, f"must be {n} numbers, got {v!r}")
+    out = tuple(_number(key, x) for x in v)
+    if any(x < lo for x in out):
+        raise _err(key, f"must be {n} numbers >= {lo}, got {v!r}")
+    return out
+
+
 def _section(key: str, v: object) -> dict[str, Any]:
     if not isinstance(v, dict):
         raise _err(key, f"must be a table, got {v!r}")
@@ -132,8 +201,8 @@ def from_dict(d: Mapping[str, Any]) -> Config:
     _known("curve.", c, Curve)
     fx = _section("fixed", d.get("fixed", {}))
     for k, v in fx.items():
-        if k not in ("plant", "controller"):
-            raise _err(f"fixed.{k}", "unknown key (known: controller, plant)")
+        if k not in COMPONENTS:
+            raise _err(f"fixed.{k}", f"unknown key (known: {', '.join(sorted(COMPONENTS))})")
         for name, x in _section(f"fixed.{k}", v).items():
             if not isinstance(x, (bool, int, float)):
                 raise _err(f"fixed.{k}.{name}", f"must be a number or a boolean, got {x!r}")
@@ -185,8 +254,27 @@ def from_dict(d: Mapping[str, Any]) -> Config:
     delay = o.get("delay", bo.delay)
     if not isinstance(delay, bool):
         raise _err("optional.delay", f"must be true or false, got {delay!r}")
+    thrusters = o.get("thrusters", bo.thrusters)
+    if not isinstance(thrusters, bool):
+        raise _err("optional.thrusters", f"must be true or false, got {thrusters!r}")
+    failed = o.get("failed_thruster", list(bo.failed_thruster))
+    if (not isinstance(failed, list)
+            or any(isinstance(x, bool) or not isinstance(x, int) or not 0 <= x <= MAX_THRUSTERS for x in failed)
+            or len(set(failed)) != len(failed)):
+        raise _err("optional.failed_thruster", f"must be a list of distinct thrusters 0..{MAX_THRUSTERS} "
+                                               f"(0 = none), got {failed!r}")
+    p_fail = _number("optional.failure_probability", o.get("failure_probability", bo.failure_probability))
+    if not 0 < p_fail <= 1:
+        raise _err("optional.failure_probability", f"must be in (0, 1], got {p_fail}")
+    layout = fx.get("thrusters", {}).get("layout", 1)
+    if layout == 2 and any(x > 5 for x in failed):
+        raise _err("optional.failed_thruster", f"fixed.thrusters.layout = 2 has thrusters 1..5, got {failed!r}")
+    current = _current(_section("optional.current", o.get("current", {})), bo.current)
+    noise = _noise(_section("optional.noise", o.get("noise", {})), bo.noise)
     optional = OptionalAxes(h=tuple(float(x) for x in hs), saturation=saturation,
-                        tau_max_base=tuple(float(x) for x in base_tau), delay=delay)
+                            tau_max_base=tuple(float(x) for x in base_tau), delay=delay,
+                            thrusters=thrusters, failed_thruster=tuple(failed),
+                            failure_probability=p_fail, current=current, noise=noise)
 
     bc = base.curve
     sizes = c.get("sizes", list(bc.sizes))
@@ -206,6 +294,9 @@ def from_dict(d: Mapping[str, Any]) -> Config:
     bound = _number("bound", d.get("bound", base.bound))
     if bound <= 0:
         raise _err("bound", f"must be > 0, got {bound}")
+    if fx.get("thrusters") and not optional.uses_thrusters:
+        raise _err("fixed.thrusters", "set without the thruster FMU in the loop (optional.thrusters = true or "
+                                      "optional.failed_thruster)")
     return Config(
         seed=_int("seed", d.get("seed", base.seed), 0),
         samples=_int("samples", d.get("samples", base.samples), 0),
@@ -213,8 +304,33 @@ def from_dict(d: Mapping[str, Any]) -> Config:
         t_end=t_end, h=h, bound=bound, master=master,
         chunk=_int("chunk", d.get("chunk", base.chunk), 1),
         perturbation=perturbation, optional=optional, curve=curve,
-        fixed={"plant": dict(fx.get("plant", {})), "controller": dict(fx.get("controller", {}))},
+        fixed={k: dict(fx.get(k, {})) for k in COMPONENTS},
     )
+
+
+def _current(c: dict[str, Any], base: Current) -> Current:
+    _known("optional.current.", c, Current)
+    tc = _number("optional.current.gm_time_constant", c.get("gm_time_constant", base.gm_time_constant))
+    if tc <= 0:
+        raise _err("optional.current.gm_time_constant", f"must be > 0, got {tc}")
+    return Current(
+        speed=_optional_range("optional.current.speed", c.get("speed", list(base.speed)), 0.0),
+        heading=_range("optional.current.heading", c.get("heading", list(base.heading))),
+        down=_optional_range("optional.current.down", c.get("down", list(base.down))),
+        gm_std=_optional_range("optional.current.gm_std", c.get("gm_std", list(base.gm_std)), 0.0),
+        gm_time_constant=tc,
+    )
+
+
+def _noise(n: dict[str, Any], base: Noise) -> Noise:
+    _known("optional.noise.", n, Noise)
+    scale = _optional_range("optional.noise.scale", n.get("scale", list(base.scale)), 0.0)
+    spec: dict[str, tuple[float, ...]] = {}
+    for ch in NOISE_CHANNELS:
+        for kind, lo in (("std", 0.0), ("bias", -math.inf)):
+            k = f"{ch}_{kind}"
+            spec[k] = _vector(f"optional.noise.{k}", n.get(k, list(getattr(base, k))), 5, lo)
+    return Noise(scale=scale, **spec)
 
 
 def _check_divides(key: str, h: float, t_end: float) -> None:
@@ -242,6 +358,15 @@ def to_dict(c: Config) -> dict[str, Any]:
     return cast(dict[str, Any], _lists(d))
 
 
+def _table(name: str, d: dict[str, Any]) -> str:
+    """[name] with its plain keys, then its sub-tables as [name.key]."""
+    out = f"\n[{name}]\n" + "".join(f"{k} = {_value(v)}\n" for k, v in d.items() if not isinstance(v, dict))
+    for k, v in d.items():
+        if isinstance(v, dict):
+            out += _table(f"{name}.{k}", v)
+    return out
+
+
 def _lists(x: object) -> object:
     if isinstance(x, dict):
         return {k: _lists(v) for k, v in x.items()}
@@ -258,9 +383,9 @@ def to_toml(c: Config) -> str:
     top = [f"{k} = {_value(v)}" for k, v in d.items() if not isinstance(v, dict)]
     out = "\n".join(top) + "\n"
     for sec in ("perturbation", "optional", "curve"):
-        out += f"\n[{sec}]\n" + "".join(f"{k} = {_value(v)}\n" for k, v in d[sec].items())
-    for comp in ("plant", "controller"):
-        out += f"\n[fixed.{comp}]\n" + "".join(f'"{k}" = {_value(v)}\n' for k, v in d["fixed"][comp].items())
+        out += _table(sec, d[sec])
+    for comp in COMPONENTS:
+        out += f"\n[fixed.{comp}]\n" + "".join(f'"{k}" = {_value(v)}\n' for k, v in d["fixed"].get(comp, {}).items())
     return out
 
 

@@ -13,6 +13,8 @@ Each worker process keeps one master for its life:
   * "rust": a `uuv-campaign-worker` process (uuv_master::campaign), one JSON line per run
     each way; it exits when its Dask worker does (its stdin closes);
   * "fmpy": fmpy FMU2Slave instances driven by uuvfmu.master's loop.
+With the thruster FMU (a request with `thrusters`) it travels in the payload too
+(thrusters.fmu), and both masters put it between the controller and the plant.
 Both start every run from fmi2Reset of the kept instances (fresh ones after a run that did not
 end OK). A run's record depends on its request only: the tables do not depend on the number of
 workers, the chunking or the order of completion.
@@ -43,6 +45,8 @@ Request = dict[str, Any]
 
 WORKER_PROGRAM = "uuv-campaign-worker"
 METRICS = ("late_rms", "late_max_abs_error", "settling_time", "max_abs_tau", "total_variation")
+# A run with the thruster FMU: uuv_master::campaign::ThrusterMetrics (results.thruster_metrics).
+THRUSTER_METRICS = ("max_abs_thrust", "energy", "min_alpha")
 
 
 def worker_program() -> Path:
@@ -56,7 +60,8 @@ def worker_program() -> Path:
 
 @dataclass(frozen=True)
 class Payload:
-    """The files every worker needs, by role: plant.fmu, controller.fmu and (rust) the worker."""
+    """The files every worker needs, by role: plant.fmu, controller.fmu, (with the thrusters)
+    thrusters.fmu and (rust) the worker."""
     files: dict[str, bytes]
     digest: str = field(init=False)
 
@@ -67,9 +72,12 @@ class Payload:
         object.__setattr__(self, "digest", h.hexdigest())
 
     @staticmethod
-    def of(master: str, plant_fmu: PathArg, controller_fmu: PathArg) -> Payload:
+    def of(master: str, plant_fmu: PathArg, controller_fmu: PathArg,
+           thrusters_fmu: PathArg | None = None) -> Payload:
         files = {"plant.fmu": Path(plant_fmu).read_bytes(),
                  "controller.fmu": Path(controller_fmu).read_bytes()}
+        if thrusters_fmu is not None:
+            files["thrusters.fmu"] = Path(thrusters_fmu).read_bytes()
         if master == "rust":
             files[WORKER_PROGRAM] = worker_program().read_bytes()
         return Payload(files)
@@ -99,13 +107,18 @@ class _RustMaster:
         self.proc = subprocess.Popen(
             [str(d / WORKER_PROGRAM), str(d / "plant.fmu"), str(d / "controller.fmu")],
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self.thrusters_fmu = str(d / "thrusters.fmu")
 
     def alive(self) -> bool:
         return self.proc.poll() is None
 
+    def _wire(self, r: Request) -> Request:
+        """A run with the thrusters names this machine's copy of their FMU."""
+        return {**r, "thrusters_fmu": self.thrusters_fmu} if "thrusters" in r else r
+
     def run(self, requests: Sequence[Request]) -> list[Record]:
         assert self.proc.stdin is not None and self.proc.stdout is not None
-        self.proc.stdin.write("".join(json.dumps(r) + "\n" for r in requests))
+        self.proc.stdin.write("".join(json.dumps(self._wire(r)) + "\n" for r in requests))
         self.proc.stdin.flush()
         out = []
         for r in requests:
@@ -125,7 +138,9 @@ class _FmpyMaster:
 
     def __init__(self, d: Path) -> None:
         self.plant_fmu, self.controller_fmu = str(d / "plant.fmu"), str(d / "controller.fmu")
+        self.thrusters_fmu = str(d / "thrusters.fmu")
         self.slaves: tuple[Any, Any] | None = None
+        self.thrusters: Any = None
 
     def alive(self) -> bool:
         return True
@@ -144,13 +159,25 @@ class _FmpyMaster:
         self.slaves = (p, c)
         return p, c
 
+    def _ready_thrusters(self) -> Any:
+        from ..master import _adapter
+        if self.thrusters is not None:
+            try:
+                self.thrusters.slave.reset()
+                return self.thrusters
+            except Exception:
+                self._free()
+        self.thrusters = _adapter(self.thrusters_fmu, "thrusters")
+        return self.thrusters
+
     def _free(self) -> None:
-        for s in self.slaves or ():
+        for s in (*(self.slaves or ()), *((self.thrusters,) if self.thrusters is not None else ())):
             try:
                 s.free()
             except Exception:
                 pass
         self.slaves = None
+        self.thrusters = None
 
     def run(self, requests: Sequence[Request]) -> list[Record]:
         return [self._one(r) for r in requests]
@@ -158,15 +185,20 @@ class _FmpyMaster:
     def _one(self, r: Request) -> Record:
         from fmpy.fmi1 import FMICallException
 
-        from ..master import _loop
+        from ..master import PLANT_OUTPUTS, PLANT_OUTPUTS_MEASURED, _loop, tracking_error
         w0 = time.perf_counter()
         n = int(round(r["t_end"] / r["h"]))
-        p = c = None
+        p = c = thr = None
+        measured = bool(r.get("measured"))
         try:
             p, c = self._ready()
             p.initialize(r["t_end"], r["plant"])
             c.initialize(r["t_end"], r["controller"])
-            rec_p, rec_c, _, _ = _loop(p, c, n, r["h"], r["coupling"] == "jacobi", None, 10.0)
+            if "thrusters" in r:
+                thr = self._ready_thrusters()
+                thr.initialize(r["t_end"], r["thrusters"])
+            rec_p, rec_c, rec_t, _ = _loop(p, c, n, r["h"], r["coupling"] == "jacobi", None, 10.0, thr,
+                                           PLANT_OUTPUTS_MEASURED if measured else PLANT_OUTPUTS)
         except FMICallException as e:
             self._free()
             outcome = "discarded" if e.status == 2 else "failed"
@@ -180,8 +212,15 @@ class _FmpyMaster:
         # the slaves' own clock, as the Rust master stamps samples: t_0 = 0, t_k = fl(t_(k-1) + h)
         t[1:] = np.arange(n) * r["h"] + r["h"]
         err, tau = rec_c[:, 5:10], rec_c[:, 0:5]
-        return {"run": r["run"], "outcome": "ok", "message": None, "steps": n,
-                "metrics": metrics(t, err, tau, n * r["h"]), "wall_time": time.perf_counter() - w0}
+        if measured:
+            # the vehicle's true error, as the Rust worker scores it: eta (after eta_meas,
+            # eta_dot_meas, eta_ddot_meas, nu in the recorded block) against eta_d
+            err = tracking_error(rec_p[:, 20:25], rec_c[:, 15:20])
+        out: Record = {"run": r["run"], "outcome": "ok", "message": None, "steps": n,
+                       "metrics": metrics(t, err, tau, n * r["h"]), "wall_time": time.perf_counter() - w0}
+        if rec_t is not None:
+            out["thrusters"] = thruster_metrics(rec_t, r["h"])
+        return out
 
 
 def metrics(t: np.ndarray, e: np.ndarray, tau: np.ndarray, t_end: float) -> dict[str, list[float | None]]:
@@ -198,6 +237,14 @@ def metrics(t: np.ndarray, e: np.ndarray, tau: np.ndarray, t_end: float) -> dict
         "max_abs_tau": np.max(np.abs(tau), axis=0).tolist(),
         "total_variation": np.sum(np.abs(np.diff(tau, axis=0)), axis=0).tolist(),
     }
+
+
+def thruster_metrics(rec_t: np.ndarray, h: float) -> dict[str, float]:
+    """uuv_master::campaign::ThrusterMetrics of a recorded run's thruster outputs (uuvfmu.master's
+    columns: tau, thrust[1..8], power, alpha, roll_moment): as results.thruster_metrics."""
+    thrust, power, alpha = rec_t[:, 5:13], rec_t[:, 13], rec_t[:, 14]
+    return {"max_abs_thrust": float(np.max(np.abs(thrust))), "energy": float(np.sum(power[:-1]) * h),
+            "min_alpha": float(np.min(alpha))}
 
 
 _LOCAL = threading.local()
@@ -318,9 +365,10 @@ def execute(config: Config, requests: Sequence[Request], runs_path: Path, payloa
     return ex
 
 
-def flat(record: Record) -> dict[str, Any]:
+def flat(record: Record, thrusters: bool = False) -> dict[str, Any]:
     """A run record's metric columns: <metric>_<axis> (settling_time None = inf: never
-    settles; every metric NaN when the run did not end OK) and worst_late_rms."""
+    settles; every metric NaN when the run did not end OK) and worst_late_rms; with
+    `thrusters`, the THRUSTER_METRICS too."""
     m = record.get("metrics")
     out: dict[str, Any] = {}
     for name in METRICS:
@@ -328,4 +376,8 @@ def flat(record: Record) -> dict[str, Any]:
         for ax, x in zip(AXES, vals):
             out[f"{name}_{ax}"] = math.inf if x is None else float(x)
     out["worst_late_rms"] = max(out[f"late_rms_{ax}"] for ax in AXES) if m else math.nan
+    if thrusters:
+        t = record.get("thrusters") if m else None
+        for name in THRUSTER_METRICS:
+            out[name] = float(t[name]) if t else math.nan
     return out

@@ -9,14 +9,17 @@ Two stages share the mapping:
 A unit point u in [0, 1)^d gives, per axis: a vehicle parameter x0 * (1 + size (2u - 1)),
 where x0 is the plant FMU's start value (the controller's nominal model is the same data and
 is not perturbed); a range [a, b] as a + (b - a) u; a list of choices as the
-floor(u * len)-th; the delay as u >= 1/2.
+floor(u * len)-th; the delay as u >= 1/2; the failed thruster, with probability p and
+candidates c_1..c_m, as c_(floor(u m / p) + 1) for u < p and 0 (none) otherwise.
 
 Sample ids: main 0 .. samples-1, then curve size j, vehicle i at samples + j * curve.samples + i.
-Each sample has its own seed, SeedSequence([campaign seed, id]), recorded with it for the
-sample's own random components (none yet: every run is deterministic).
+Each sample has its own seed, SeedSequence([campaign seed, id]), recorded with it; with the
+Gauss-Markov current or measurement noise on, it is the plant's `seed` (as a signed 32-bit
+integer, the same bits), so a sample's random components are those of its own seed.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -25,7 +28,7 @@ from scipy.stats import qmc
 
 from .. import N_AXES, PathArg, names
 from .. import scenario as sc
-from .config import CONTROLLERS, Config
+from .config import CONTROLLERS, NOISE_CHANNELS, Config, ConfigError
 
 # The design's per-stage stream (SeedSequence([seed, stage])).
 _STAGE = {"main": 0, "curve": 1}
@@ -35,11 +38,13 @@ _STAGE = {"main": 0, "curve": 1}
 class Axis:
     """One dimension of the design: a column of the sample table."""
     name: str
-    kind: str           # "relative" (x0 * (1 + size (2u - 1))), "range", "choice", "delay"
+    # "relative" (x0 * (1 + size (2u - 1))), "range", "choice", "delay", "failed"
+    kind: str
     nominal: float = 0.0
     low: float = 0.0
     high: float = 0.0
     choices: tuple[float, ...] = ()
+    probability: float = 1.0      # "failed": the share of samples with a failure
 
     def value(self, u: float, size: float) -> float:
         if self.kind == "relative":
@@ -48,7 +53,15 @@ class Axis:
             return self.low + (self.high - self.low) * u
         if self.kind == "choice":
             return self.choices[min(int(u * len(self.choices)), len(self.choices) - 1)]
+        if self.kind == "failed":
+            if u >= self.probability:
+                return 0.0
+            return self.choices[min(int(u / self.probability * len(self.choices)), len(self.choices) - 1)]
         return 1.0 if u >= 0.5 else 0.0          # delay: 1 = one-step coupling delay
+
+
+# The axes whose values are categories, not quantities (the drivers leave them out).
+CATEGORICAL = ("thruster_failed",)
 
 
 @dataclass(frozen=True)
@@ -80,6 +93,19 @@ def axes(config: Config, plant_fmu: PathArg) -> list[Axis]:
         out.append(Axis("saturation", "range", low=o.saturation[0], high=o.saturation[1]))
     if o.delay:
         out.append(Axis("delay", "delay"))
+    c = o.current
+    if c.speed:
+        out.append(Axis("current_speed", "range", low=c.speed[0], high=c.speed[1]))
+        out.append(Axis("current_heading", "range", low=c.heading[0], high=c.heading[1]))
+    if c.down:
+        out.append(Axis("current_down", "range", low=c.down[0], high=c.down[1]))
+    if c.gm_std:
+        out.append(Axis("current_gm_std", "range", low=c.gm_std[0], high=c.gm_std[1]))
+    if o.noise.scale:
+        out.append(Axis("noise_scale", "range", low=o.noise.scale[0], high=o.noise.scale[1]))
+    if o.failed_thruster:
+        out.append(Axis("thruster_failed", "failed", choices=tuple(float(x) for x in o.failed_thruster),
+                        probability=o.failure_probability))
     return out
 
 
@@ -113,24 +139,55 @@ def samples(config: Config, plant_fmu: PathArg) -> list[Sample]:
     return out
 
 
+def plant_seed(sample_seed: int) -> int:
+    """The plant's Integer `seed` of a sample: its seed's 32 bits as a signed integer."""
+    return sample_seed - (1 << 32) if sample_seed >= 1 << 31 else sample_seed
+
+
 def request(config: Config, s: Sample, controller: str, plant_fmu: PathArg,
-            controller_fmu: PathArg) -> dict[str, Any]:
+            controller_fmu: PathArg, thrusters_fmu: PathArg | None = None) -> dict[str, Any]:
     """The run of sample `s` under `controller` as the campaign worker takes it
     (uuv_master::campaign::RunRequest): the paper scenario's values, the sample's, the fixed
-    ones, by FMI 2.0 name."""
+    ones, by FMI 2.0 name. With the thruster FMU in the loop the request has `thrusters`
+    (its parameters; `thrusters_fmu` names them, the worker side adds the FMU's path), with
+    measurement noise `measured`; without them it has neither key."""
     v = dict(s.values)
     h = v.pop("h", config.h)
     factor = v.pop("saturation", None)
     delay = v.pop("delay", 0.0)
+    speed, heading = v.pop("current_speed", None), v.pop("current_heading", None)
+    down, gm = v.pop("current_down", None), v.pop("current_gm_std", None)
+    noise = v.pop("noise_scale", None)
+    failed = v.pop("thruster_failed", None)
     plant = {**sc.expand(plant_fmu, sc.PAPER["plant"]), **v}
     ctrl = {**sc.expand(controller_fmu, {**sc.PAPER["controller"], "mode": CONTROLLERS[controller]})}
     if factor is not None:
         ctrl["saturation_enabled"] = True
         for i, b in enumerate(config.optional.tau_max_base):
             ctrl[names.element_name("tau_max", i + 1)] = factor * b
+    o = config.optional
+    random: sc.Params = {}
+    if speed is not None and heading is not None:
+        random["current"] = [speed * math.cos(heading), speed * math.sin(heading)]
+    if down is not None:
+        random["current[3]"] = down
+    if gm is not None:
+        random["current_gm_std"] = [gm, gm]
+        random["current_gm_time_constant"] = o.current.gm_time_constant
+    if noise is not None:
+        for ch in NOISE_CHANNELS:
+            random[f"{ch}_noise_std"] = [noise * x for x in getattr(o.noise, f"{ch}_std")]
+            random[f"{ch}_bias"] = [noise * x for x in getattr(o.noise, f"{ch}_bias")]
+    if gm is not None or noise is not None:
+        random["seed"] = plant_seed(s.seed)
+    try:
+        plant.update(sc.expand(plant_fmu, random))
+    except KeyError as e:
+        raise ConfigError(f"optional: the plant FMU has no parameter for an axis of this campaign: "
+                          f"{e.args[0]}") from None
     plant.update(sc.expand(plant_fmu, config.fixed["plant"]))
     ctrl.update(sc.expand(controller_fmu, config.fixed["controller"]))
-    return {
+    req: dict[str, Any] = {
         "run": run_id(s.id, controller),
         "t_end": config.t_end,
         "h": h,
@@ -138,6 +195,15 @@ def request(config: Config, s: Sample, controller: str, plant_fmu: PathArg,
         "plant": plant,
         "controller": ctrl,
     }
+    if o.uses_thrusters:
+        if thrusters_fmu is None:
+            raise ValueError("a campaign with the thruster FMU needs thrusters_fmu")
+        thr: dict[str, Any] = {} if failed is None else {"thruster_failed": int(failed)}
+        thr.update(sc.expand(thrusters_fmu, config.fixed.get("thrusters", {})))
+        req["thrusters"] = thr
+    if noise is not None:
+        req["measured"] = True
+    return req
 
 
 def run_id(sample_id: int, controller: str) -> str:
