@@ -22,6 +22,23 @@ H = 1e-3
 TIMINGS: dict[str, float] = {}
 
 
+@pytest.fixture(scope="session")
+def campaign_worker() -> Path:
+    """The campaign's worker program (`uuvfmu.campaign.execute.worker_program`:
+    $UUV_CAMPAIGN_WORKER, which scripts/test points at the dev build, else the release build);
+    fails when it is older than its sources."""
+    from uuvfmu.campaign.execute import worker_program
+
+    p = worker_program()
+    sources = [REPO / "master" / "Cargo.toml",
+               *(f for d in ("master/src", "fmu-host/src", "uuv/src") for f in (REPO / d).rglob("*")
+                 if f.is_file())]
+    if p.stat().st_mtime < max(f.stat().st_mtime for f in sources):
+        pytest.fail(f"{p} is older than its sources: cargo build -p uuv-master --bin uuv-campaign-worker "
+                    f"(or set UUV_CAMPAIGN_WORKER)", pytrace=False)
+    return p
+
+
 def _require(name: str) -> Path:
     p = fmus.fmu_dir() / name
     if not p.is_file():

@@ -22,7 +22,7 @@ import pytest
 
 from uuvfmu import AXES, names
 from uuvfmu.campaign import Config, ConfigError, config as cfg, load_config, requests, rerun, run_campaign
-from uuvfmu.campaign.execute import read_records, worker_program
+from uuvfmu.campaign.execute import read_records
 from uuvfmu.campaign.samples import axes as make_axes, plant_seed, samples as make_samples
 
 REPO = Path(__file__).resolve().parents[2]
@@ -32,14 +32,9 @@ TINY = Config(samples=6, t_end=2.0, chunk=2, curve=cfg.Curve(sizes=(0.2, 0.6), s
 
 
 @pytest.fixture(scope="session", autouse=True)
-def fresh_worker() -> Path:
-    p = worker_program()
-    newest = max(f.stat().st_mtime for d in ("master/src", "fmu-host/src", "uuv/src")
-                 for f in (REPO / d).rglob("*") if f.is_file())
-    if p.stat().st_mtime < newest:
-        pytest.fail(f"{p} is older than its sources: cargo build --release -p uuv-master "
-                    f"(or set UUV_CAMPAIGN_WORKER)", pytrace=False)
-    return p
+def fresh_worker(campaign_worker: Path) -> Path:
+    """Every test here runs the worker: check it once, first."""
+    return campaign_worker
 
 
 def _campaign(out: Path, config: Config | None, **kw) -> tuple[object, Path]:

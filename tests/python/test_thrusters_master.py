@@ -24,7 +24,7 @@ import pytest
 
 from uuvfmu import names, results
 from uuvfmu import scenario as sc
-from uuvfmu.campaign.execute import metrics, worker_program
+from uuvfmu.campaign.execute import metrics
 from uuvfmu.master import run_closed_loop
 
 REPO = Path(__file__).resolve().parents[2]
@@ -33,14 +33,8 @@ SUMMED = {"late_rms", "total_variation", "energy"}
 
 
 @pytest.fixture(scope="module")
-def worker(plant_fmu, controller_fmu):
-    p = worker_program()
-    newest = max(f.stat().st_mtime for d in ("master/src", "fmu-host/src", "uuv/src")
-                 for f in (REPO / d).rglob("*") if f.is_file())
-    if p.stat().st_mtime < newest:
-        pytest.fail(f"{p} is older than its sources: cargo build -p uuv-master --bin uuv-campaign-worker "
-                    f"(or set UUV_CAMPAIGN_WORKER)", pytrace=False)
-    proc = subprocess.Popen([str(p), str(plant_fmu), str(controller_fmu)], stdin=subprocess.PIPE,
+def worker(plant_fmu, controller_fmu, campaign_worker):
+    proc = subprocess.Popen([str(campaign_worker), str(plant_fmu), str(controller_fmu)], stdin=subprocess.PIPE,
                             stdout=subprocess.PIPE, text=True)
 
     def run(req: dict) -> dict:
