@@ -500,3 +500,10 @@ def test_the_fmpy_master_gives_the_rust_masters_table_with_the_new_axes(tmp_path
     # a sample reruns by id through the fmpy master, with the thrusters and the noise
     files = rerun(rust, 2, ["pd"])
     assert [f.name for f in files] == ["2-pd.csv", "2-pd-error.png"]
+
+
+@pytest.mark.parametrize("path", sorted((REPO / "docs" / "campaigns").glob("*.toml")), ids=lambda p: p.name)
+def test_the_documented_campaign_files_are_valid_configurations(path):
+    """docs/campaigns/*.toml, which the README runs, load without a ConfigError."""
+    c = cfg.load(path)
+    assert c.samples > 0
