@@ -131,6 +131,29 @@ def timed(label: str):
     return _T()
 
 
+_REPORTED: set[str] = set()
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    """Hand the wall times measured so far to the test's report: with pytest-xdist
+    (scripts/test runs `-n auto`) they are measured in the workers, and the reports are what
+    reaches the controller that prints the summary."""
+    outcome = yield
+    report = outcome.get_result()
+    if report.when == "teardown":
+        new = {k: v for k, v in TIMINGS.items() if k not in _REPORTED}
+        report.user_properties.extend(("wall time", kv) for kv in new.items())
+        _REPORTED.update(new)
+
+
+def pytest_runtest_logreport(report):
+    for name, value in report.user_properties:
+        if name == "wall time":
+            label, seconds = value
+            TIMINGS[label] = seconds
+
+
 def pytest_terminal_summary(terminalreporter):
     if TIMINGS:
         terminalreporter.section("wall times")
