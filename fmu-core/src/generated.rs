@@ -30,6 +30,27 @@ pub fn check_file(path: &Path, content: &str) -> Result<(), String> {
     }
 }
 
+/// The committed copies of an FMU's interface, generated from its variable table: under the
+/// repository `root`, `modelDescription/<id>.xml` (FMI 2.0) and `modelDescription/fmi3/<id>.xml`
+/// hold `fmi2_xml` and `fmi3_xml`, and README.md's section `<id> variables` holds
+/// `readme_table` (or all are rewritten when updating). Every FMU crate's test calls it.
+pub fn check_committed(
+    root: &Path,
+    id: &str,
+    fmi2_xml: &str,
+    fmi3_xml: &str,
+    readme_table: &str,
+) -> Result<(), String> {
+    let dir = root.join("modelDescription");
+    check_file(&dir.join(format!("{id}.xml")), fmi2_xml)?;
+    check_file(&dir.join("fmi3").join(format!("{id}.xml")), fmi3_xml)?;
+    check_section(
+        &root.join("README.md"),
+        &format!("{id} variables"),
+        readme_table,
+    )
+}
+
 /// Checks that the text between the lines `<!-- BEGIN {marker} -->` and `<!-- END {marker} -->`
 /// of the file at `path` is exactly `content` (or replaces it when updating).
 pub fn check_section(path: &Path, marker: &str, content: &str) -> Result<(), String> {

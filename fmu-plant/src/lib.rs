@@ -336,21 +336,15 @@ mod tests {
 
     #[test]
     fn committed_model_description_and_readme_tables_are_current() {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-        let description = UuvPlant::description();
-        let xml = root.join("modelDescription/uuv_plant.xml");
-        fmu_core::generated::check_file(&xml, <UuvPlant as fmi2_cs::Fmi2Export>::fmi2_xml().xml())
-            .unwrap();
-        let xml3 = root.join("modelDescription/fmi3/uuv_plant.xml");
-        fmu_core::generated::check_file(&xml3, <UuvPlant as fmi3_cs::Fmi3Export>::fmi3_xml().xml())
-            .unwrap();
-        let summary = description.to_markdown_summary(&[
+        let summary = UuvPlant::description().to_markdown_summary(&[
             ("FMI 2.0", fmi2_cs::readme_name),
             ("FMI 3.0", fmi3_cs::readme_name),
         ]);
-        fmu_core::generated::check_section(
-            &root.join("README.md"),
-            "uuv_plant variables",
+        fmu_core::generated::check_committed(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(".."),
+            uuv_fmu_vr::plant::ID,
+            <UuvPlant as fmi2_cs::Fmi2Export>::fmi2_xml().xml(),
+            <UuvPlant as fmi3_cs::Fmi3Export>::fmi3_xml().xml(),
             &summary,
         )
         .unwrap();

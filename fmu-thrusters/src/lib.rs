@@ -214,27 +214,15 @@ mod tests {
 
     #[test]
     fn committed_model_description_and_readme_tables_are_current() {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-        let description = UuvThrusters::description();
-        let xml = root.join("modelDescription/uuv_thrusters.xml");
-        fmu_core::generated::check_file(
-            &xml,
-            <UuvThrusters as fmi2_cs::Fmi2Export>::fmi2_xml().xml(),
-        )
-        .unwrap();
-        let xml3 = root.join("modelDescription/fmi3/uuv_thrusters.xml");
-        fmu_core::generated::check_file(
-            &xml3,
-            <UuvThrusters as fmi3_cs::Fmi3Export>::fmi3_xml().xml(),
-        )
-        .unwrap();
-        let summary = description.to_markdown_summary(&[
+        let summary = UuvThrusters::description().to_markdown_summary(&[
             ("FMI 2.0", fmi2_cs::readme_name),
             ("FMI 3.0", fmi3_cs::readme_name),
         ]);
-        fmu_core::generated::check_section(
-            &root.join("README.md"),
-            "uuv_thrusters variables",
+        fmu_core::generated::check_committed(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(".."),
+            uuv_fmu_vr::thrusters::ID,
+            <UuvThrusters as fmi2_cs::Fmi2Export>::fmi2_xml().xml(),
+            <UuvThrusters as fmi3_cs::Fmi3Export>::fmi3_xml().xml(),
             &summary,
         )
         .unwrap();
