@@ -10,16 +10,13 @@ use fmu_host::OK;
 use fmu_host::alloc::{CountingAllocator, allocations};
 use fmu_host::fmi2::Fmu;
 use uuv_controller::{MODE_FTDSMC, MODE_PD, UuvController, vr};
+use uuv_fmu_vr::consecutive;
 
 #[global_allocator]
 static ALLOCATOR: CountingAllocator = CountingAllocator;
 
 const STEPS: usize = 2000;
 const H: f64 = 1e-3;
-
-fn vrs<const N: usize>(first: u32) -> [u32; N] {
-    std::array::from_fn(|i| first + i as u32)
-}
 
 fn check_mode(mode: i32) {
     let fmu = Fmu::in_process(UuvController::fmi2_xml().xml()).expect("in-process FMU");
@@ -30,8 +27,8 @@ fn check_mode(mode: i32) {
     assert_eq!(c.exit_initialization_mode(), OK);
 
     // eta, eta_dot, eta_ddot (0..15) in; tau, e, s, eta_d (30..50) out.
-    let in_vrs = vrs::<15>(vr::ETA);
-    let out_vrs = vrs::<20>(vr::TAU);
+    let in_vrs = consecutive::<15>(vr::ETA);
+    let out_vrs = consecutive::<20>(vr::TAU);
     let mut inputs = [0.0; 15];
     let mut out = [0.0; 20];
     assert_eq!(c.set_real(&in_vrs, &inputs), OK);

@@ -9,6 +9,7 @@ use fmi2_cs::Fmi2Export;
 use fmu_host::alloc::{CountingAllocator, allocations};
 use fmu_host::fmi2::Fmu;
 use fmu_host::{ERROR, OK};
+use uuv_fmu_vr::consecutive;
 use uuv_plant::{UuvPlant, vr};
 
 #[global_allocator]
@@ -17,10 +18,6 @@ static ALLOCATOR: CountingAllocator = CountingAllocator;
 const STEPS: usize = 2000;
 const H: f64 = 1e-3;
 
-fn vrs<const N: usize>(first: u32) -> [u32; N] {
-    std::array::from_fn(|i| first + i as u32)
-}
-
 #[test]
 fn set_real_do_step_get_real_do_not_allocate_after_the_first_step() {
     let fmu = Fmu::in_process(UuvPlant::fmi2_xml().xml()).expect("in-process FMU");
@@ -28,22 +25,34 @@ fn set_real_do_step_get_real_do_not_allocate_after_the_first_step() {
     assert_eq!(p.setup_experiment(0.0, None), OK);
     assert_eq!(p.enter_initialization_mode(), OK);
     assert_eq!(
-        p.set_real(&vrs::<5>(vr::ETA_0), &[0.1, -0.2, 0.3, 0.05, 0.2]),
+        p.set_real(&consecutive::<5>(vr::ETA_0), &[0.1, -0.2, 0.3, 0.05, 0.2]),
         OK
     );
     assert_eq!(p.set_real(&[vr::DISTURBANCE_SCALE], &[0.5]), OK);
     // With a current, its Gauss-Markov part and measurement noise: every path of a step.
-    assert_eq!(p.set_real(&vrs::<3>(vr::CURRENT), &[0.1, 0.0, 0.0]), OK);
-    assert_eq!(p.set_real(&vrs::<3>(vr::CURRENT_GM_STD), &[0.05; 3]), OK);
-    assert_eq!(p.set_real(&vrs::<5>(vr::ETA_NOISE_STD), &[0.01; 5]), OK);
-    assert_eq!(p.set_real(&vrs::<5>(vr::ETA_DDOT_BIAS), &[0.001; 5]), OK);
+    assert_eq!(
+        p.set_real(&consecutive::<3>(vr::CURRENT), &[0.1, 0.0, 0.0]),
+        OK
+    );
+    assert_eq!(
+        p.set_real(&consecutive::<3>(vr::CURRENT_GM_STD), &[0.05; 3]),
+        OK
+    );
+    assert_eq!(
+        p.set_real(&consecutive::<5>(vr::ETA_NOISE_STD), &[0.01; 5]),
+        OK
+    );
+    assert_eq!(
+        p.set_real(&consecutive::<5>(vr::ETA_DDOT_BIAS), &[0.001; 5]),
+        OK
+    );
     assert_eq!(p.set_integer(&[vr::SEED], &[42]), OK);
     assert_eq!(p.exit_initialization_mode(), OK);
 
-    let tau_vrs = vrs::<5>(vr::TAU);
+    let tau_vrs = consecutive::<5>(vr::TAU);
     // eta, eta_dot, eta_ddot, nu, tau_d (10..35) and the measured ones and v_c (112..130).
-    let out_vrs = vrs::<25>(vr::ETA);
-    let meas_vrs = vrs::<18>(vr::ETA_MEAS);
+    let out_vrs = consecutive::<25>(vr::ETA);
+    let meas_vrs = consecutive::<18>(vr::ETA_MEAS);
     let mut out = [0.0; 25];
     let mut meas = [0.0; 18];
     assert_eq!(p.set_real(&tau_vrs, &[0.0; 5]), OK);

@@ -9,6 +9,7 @@ use fmu_host::alloc::{CountingAllocator, allocations};
 use fmu_host::fmi2::Fmu;
 use fmu_host::fmi3::Fmu3;
 use fmu_host::{ERROR, OK};
+use uuv_fmu_vr::consecutive;
 use uuv_thrusters::{LAYOUT_BLUEROV2_HEAVY, LAYOUT_FIVE, UuvThrusters, vr};
 
 #[global_allocator]
@@ -16,10 +17,6 @@ static ALLOCATOR: CountingAllocator = CountingAllocator;
 
 const STEPS: usize = 2000;
 const H: f64 = 1e-3;
-
-fn vrs<const N: usize>(first: u32) -> [u32; N] {
-    std::array::from_fn(|i| first + i as u32)
-}
 
 /// A command that sweeps from well within the limits to several times beyond them.
 fn command(t: f64, out: &mut [f64; 5]) {
@@ -40,8 +37,8 @@ fn check_fmi2(layout: i32, failed: i32) {
     );
     assert_eq!(c.exit_initialization_mode(), OK);
 
-    let in_vrs = vrs::<5>(vr::TAU_CMD);
-    let out_vrs = vrs::<16>(vr::TAU); // tau, thrust, power, alpha, roll_moment
+    let in_vrs = consecutive::<5>(vr::TAU_CMD);
+    let out_vrs = consecutive::<16>(vr::TAU); // tau, thrust, power, alpha, roll_moment
     let mut cmd = [0.0; 5];
     let mut out = [0.0; 16];
     assert_eq!(c.set_real(&in_vrs, &cmd), OK);

@@ -8,3 +8,15 @@
 pub mod controller;
 pub mod plant;
 pub mod thrusters;
+
+/// `[first, first + 1, ..., first + N - 1]`: the value references of a vector `x[1..N]` that
+/// starts at `first`.
+pub const fn consecutive<const N: usize>(first: u32) -> [u32; N] {
+    let mut a = [0; N];
+    let mut i = 0;
+    while i < N {
+        a[i] = first + i as u32;
+        i += 1;
+    }
+    a
+}

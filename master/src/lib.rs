@@ -100,16 +100,8 @@ impl CsSlave for Instance3 {
     }
 }
 
-/// `[first, first + 1, ..., first + N - 1]`.
-pub const fn consecutive<const N: usize>(first: u32) -> [u32; N] {
-    let mut a = [0; N];
-    let mut i = 0;
-    while i < N {
-        a[i] = first + i as u32;
-        i += 1;
-    }
-    a
-}
+/// The value references of a vector (`uuv_fmu_vr`'s, re-exported for the master's users).
+pub use uuv_fmu_vr::consecutive;
 
 /// Plant outputs eta, eta_dot, eta_ddot, nu, tau_d (contiguous value references 10..35).
 const PLANT_OUTPUTS: [u32; 25] = consecutive(plant::vr::ETA);
