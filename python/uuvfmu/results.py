@@ -233,6 +233,11 @@ THRUSTER_METRICS_HEADER = ["controller", "environment", "thrusters", "note", "wo
                            "worst_settling_time", "max_abs_thrust", "energy", "min_alpha"]
 
 
+def _cell(x: float) -> str:
+    """A metric of thrusters_metrics.csv: empty for a run without the thrusters (NaN)."""
+    return "" if np.isnan(x) else f"{x:.6g}"
+
+
 def write_thruster_metrics(path: PathArg, rows: Iterable[EnvironmentRow]) -> Path:
     """rows: [(controller, environment, thrusters, note, Result)] -> CSV (those columns, then
     thruster_metrics; empty where a run has no thrusters)."""
@@ -242,11 +247,9 @@ def write_thruster_metrics(path: PathArg, rows: Iterable[EnvironmentRow]) -> Pat
         w.writerow(THRUSTER_METRICS_HEADER)
         for controller, environment, thrusters, note, r in rows:
             m = thruster_metrics(r)
-            cell = (lambda x, fmt: "" if np.isnan(x) else format(x, fmt))
             w.writerow([controller, environment, "yes" if thrusters else "no", note,
                         f"{m['worst_late_rms']:.6e}", f"{m['worst_settling_time']:.4f}",
-                        cell(m["max_abs_thrust"], ".6g"), cell(m["energy"], ".6g"),
-                        cell(m["min_alpha"], ".6g")])
+                        _cell(m["max_abs_thrust"]), _cell(m["energy"]), _cell(m["min_alpha"])])
     return path
 
 
