@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -176,7 +177,26 @@ def test_a_capsizing_sample_is_discarded_with_the_fmus_message(tmp_path):
     for r in t:
         assert "fmi2Discard" in r["message"] and "pitch theta" in r["message"], r["message"]
         assert 0 < r["steps"] < 10_000 and math.isnan(r["worst_late_rms"]) and not r["success"]
-    assert "| FTDSMC | 3 | 0 | 3 | 0 |" in (out / "report.md").read_text()
+    report = (out / "report.md").read_text()
+    # no run ended OK, and no curve: dashes, never a NaN
+    assert "| FTDSMC | 3 | 0 | 3 | 0 | 0/3 = 0.000 [0.000, 0.708] | - | - | - |" in report
+    assert "nan" not in report.lower() and "Not run (`curve.samples = 0`)." in report
+    assert "robustness.png" not in report and not (out / "robustness.png").exists()
+    assert (out / "robustness.csv").read_text().splitlines() == [
+        "controller,size,runs,successes,p_success,ci_low,ci_high"]
+
+
+def test_a_campaign_of_the_curve_alone_links_only_the_figures_it_draws(tmp_path):
+    config = Config(samples=0, t_end=2.0, controllers=("ftdsmc",), curve=cfg.Curve(sizes=(0.2,), samples=2))
+    s, out = _campaign(tmp_path / "c", config, workers=1)
+    assert s.complete and s.runs == 2
+    report = (out / "report.md").read_text()
+    assert "nan" not in report.lower() and "| FTDSMC | 0 | 0 | 0 | 0 | - | - | - |" in report
+    assert re.search(r"\| FTDSMC \| 20% \| [012]/2 = [01]\.\d{3} \[0\.\d{3}, [01]\.\d{3}\] \|", report)
+    assert "none (fewer than 3 main-stage runs)" in report
+    for fig in ("ecdf.png", "drivers.png"):
+        assert fig not in report and not (out / fig).exists()
+    assert "![robustness](robustness.png)" in report and (out / "robustness.png").is_file()
 
 
 # The metrics that sum over the run (numpy sums pairwise, the worker in order: last bits only).
@@ -222,6 +242,7 @@ def test_bad_configurations_are_errors_naming_the_key(tmp_path):
         "[perturbation]\ndisturbance_scale = [2, 1]\n": "perturbation.disturbance_scale",
         "[optional]\nh = [0.003]\n": "optional.h[0]: 0.003 s does not divide",
         "[curve]\nsize = [0.1]\n": "curve.size: unknown key",
+        "[curve]\nsizes = []\n": "curve.sizes: must be a non-empty list",
         "master = \"matlab\"\n": "master: must be one of rust, fmpy",
         "[fixed.plant]\nmass = 1.0\n": "fixed:",
         # issue 16's axes

@@ -89,6 +89,9 @@ def proportion(table: Sequence[Row], controller: str, stage: str, size: float) -
 
 
 def robustness(config: Config, table: Sequence[Row]) -> list[Proportion]:
+    """The robustness curve's points, per controller and size (none when `curve.samples` = 0)."""
+    if not config.curve.samples:
+        return []
     return [proportion(table, c, "curve", s) for c in config.controllers for s in config.curve.sizes]
 
 
@@ -286,8 +289,27 @@ def fig_robustness(path: Path, config: Config, curve: Sequence[Proportion]) -> N
 
 # ------------------------------------------------------------------------------------- report
 
-def _fmt_p(p: Proportion) -> str:
+def _fmt_p(p: Proportion | FailedThruster) -> str:
+    if not p.runs:
+        return "-"
     return f"{p.successes}/{p.runs} = {p.p:.3f} [{p.low:.3f}, {p.high:.3f}]"
+
+
+def _fmt_e(x: float | None) -> str:
+    """A late RMS, or "-" where there is none (no run ended OK)."""
+    return "-" if x is None else f"{x:.3e}"
+
+
+def _cell(x: float) -> str:
+    """A CSV cell: the number, or empty where there is none (a proportion of no runs)."""
+    return "" if math.isnan(x) else f"{x:.6f}"
+
+
+def _breaking_point_text(config: Config, curve: Sequence[Proportion], controller: str) -> str:
+    if not any(p.controller == controller for p in curve):
+        return "-"
+    bp = breaking_point(curve, controller)
+    return f"none up to {max(config.curve.sizes):.0%}" if bp is None else f"{bp:.0%}"
 
 
 def headline(config: Config, table: Sequence[Row], curve: Sequence[Proportion]) -> str:
@@ -300,12 +322,11 @@ def headline(config: Config, table: Sequence[Row], curve: Sequence[Proportion]) 
         sel = [r for r in table if r["controller"] == c and r["stage"] == "main"]
         ok = [r["worst_late_rms"] for r in sel if r["outcome"] == "ok"]
         n = {o: sum(r["outcome"] == o for r in sel) for o in ("ok", "discarded", "failed")}
-        bp = breaking_point(curve, c)
         lines.append(
             f"| {c.upper()} | {len(sel)} | {n['ok']} | {n['discarded']} | {n['failed']} | "
             f"{_fmt_p(proportion(table, c, 'main', config.perturbation.size))} | "
-            f"{np.median(ok) if ok else math.nan:.3e} | {max(ok) if ok else math.nan:.3e} | "
-            f"{'none up to ' + format(max(config.curve.sizes), '.0%') if bp is None else format(bp, '.0%')} |")
+            f"{_fmt_e(float(np.median(ok)) if ok else None)} | {_fmt_e(max(ok) if ok else None)} | "
+            f"{_breaking_point_text(config, curve, c)} |")
     return "\n".join(lines)
 
 
@@ -343,7 +364,7 @@ def failed_thruster_table(rows: Sequence[FailedThruster]) -> list[str]:
     lines = ["| controller | failed thruster | runs | ok | discarded | failed | P(success) [95 % CI] |",
              "|---|---|---|---|---|---|---|"]
     for f in rows:
-        p = "-" if not f.runs else f"{f.successes}/{f.runs} = {f.p:.3f} [{f.low:.3f}, {f.high:.3f}]"
+        p = _fmt_p(f)
         lines.append(f"| {f.controller.upper()} | {f.thruster or 'none'} | {f.runs} | {f.ok} | {f.discarded} | "
                      f"{f.failed} | {p} |")
     return lines
@@ -365,11 +386,15 @@ def report(config: Config, table: Sequence[Row], params: Sequence[str], curve: S
           "## Headline", "", headline(config, table, curve), "",
           "The breaking point is the smallest perturbation size of the robustness curve whose "
           "estimated success probability is below 95 %.", "",
-          "![ECDF](ecdf.png)", "",
-          "## Robustness curve", "",
-          "| controller | size | P(success) [95 % CI] |", "|---|---|---|"]
-    md += [f"| {p.controller.upper()} | {p.size:.0%} | {_fmt_p(p)} |" for p in curve]
-    md += ["", "![robustness](robustness.png)", "", "## What drives the worst cases", "",
+          *(["![ECDF](ecdf.png)", ""] if n_main else []),
+          "## Robustness curve", ""]
+    if curve:
+        md += ["| controller | size | P(success) [95 % CI] |", "|---|---|---|",
+               *(f"| {p.controller.upper()} | {p.size:.0%} | {_fmt_p(p)} |" for p in curve),
+               "", "![robustness](robustness.png)", ""]
+    else:
+        md += ["Not run (`curve.samples = 0`).", ""]
+    md += ["## What drives the worst cases", "",
            "Per sampled parameter (and the net weight W - B; with a current, its north and east components "
            "current[1], current[2]; not the failed thruster, a category): the share of the variance of "
            "log10(worst-axis late RMS) it explains alone (first-order Sobol index, given-data "
@@ -377,9 +402,9 @@ def report(config: Config, table: Sequence[Row], params: Sequence[str], curve: S
            "the Spearman rank correlation (its sign: > 0, larger values track worse).", ""]
     for c in config.controllers:
         d = drivers(table, params, c)[:5]
-        md.append(f"- {c.upper()}: " + ", ".join(f"`{x.name}` S1 = {x.sobol:.2f} (rho {x.spearman:+.2f})"
-                                                for x in d))
-    md += ["", "![drivers](drivers.png)", ""]
+        md.append(f"- {c.upper()}: " + (", ".join(f"`{x.name}` S1 = {x.sobol:.2f} (rho {x.spearman:+.2f})"
+                                                 for x in d) or "none (fewer than 3 main-stage runs)"))
+    md += ["", *(["![drivers](drivers.png)", ""] if n_main else [])]
     failed = by_failed_thruster(config, table)
     if failed:
         md += ["## Failed thrusters", "",
@@ -391,7 +416,8 @@ def report(config: Config, table: Sequence[Row], params: Sequence[str], curve: S
         md += [f"### {c.upper()}", "", "| sample_id | outcome | worst-axis late RMS | message |", "|---|---|---|---|"]
         for r in worst_cases(table, c):
             msg = (r["message"][:90] + "...") if len(r["message"]) > 90 else r["message"]
-            md.append(f"| {r['sample_id']} | {r['outcome']} | {r['worst_late_rms']:.3e} | {msg} |")
+            rms = r["worst_late_rms"]
+            md.append(f"| {r['sample_id']} | {r['outcome']} | {_fmt_e(None if math.isnan(rms) else rms)} | {msg} |")
         md.append("")
     md += ["## Execution", "",
            f"{execution.get('runs', 0)} runs with the {config.master} master on {execution.get('workers', 0)} Dask "
@@ -411,7 +437,7 @@ def write_outputs(out: Path, config: Config, samples: Sequence[Sample], records:
         w = csv.writer(f)
         w.writerow(["controller", "size", "runs", "successes", "p_success", "ci_low", "ci_high"])
         for p in curve:
-            w.writerow([p.controller, p.size, p.runs, p.successes, f"{p.p:.6f}", f"{p.low:.6f}", f"{p.high:.6f}"])
+            w.writerow([p.controller, p.size, p.runs, p.successes, _cell(p.p), _cell(p.low), _cell(p.high)])
     failed = by_failed_thruster(config, table)
     if failed:
         with open(out / "failed_thrusters.csv", "w", newline="") as f:
@@ -420,7 +446,7 @@ def write_outputs(out: Path, config: Config, samples: Sequence[Sample], records:
                         "p_success", "ci_low", "ci_high"])
             for ft in failed:
                 w.writerow([ft.controller, ft.thruster, ft.runs, ft.ok, ft.discarded, ft.failed, ft.successes,
-                            f"{ft.p:.6f}", f"{ft.low:.6f}", f"{ft.high:.6f}"])
+                            _cell(ft.p), _cell(ft.low), _cell(ft.high)])
     with open(out / "worst_cases.csv", "w", newline="") as f:
         keys = ["controller", "sample_id", "outcome", "worst_late_rms", "message", *params,
                 *(THRUSTER_METRICS if config.optional.uses_thrusters else ())]
@@ -428,8 +454,8 @@ def write_outputs(out: Path, config: Config, samples: Sequence[Sample], records:
         w.writerow(keys)
         for c in config.controllers:
             for r in worst_cases(table, c):
-                w.writerow([r[k] for k in keys])
-    if any(r["stage"] == "main" for r in table):
+                w.writerow(["" if isinstance(r[k], float) and math.isnan(r[k]) else r[k] for k in keys])
+    if any(r["stage"] == "main" for r in table):   # the report links these two only then
         fig_ecdf(out / "ecdf.png", config, table)
         fig_drivers(out / "drivers.png", config, table, params)
     if curve:

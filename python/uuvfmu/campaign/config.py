@@ -278,8 +278,9 @@ def from_dict(d: Mapping[str, Any]) -> Config:
 
     bc = base.curve
     sizes = c.get("sizes", list(bc.sizes))
-    if not isinstance(sizes, list) or any(not 0 < _number("curve.sizes", x) < 1 for x in sizes):
-        raise _err("curve.sizes", f"must be a list of sizes in (0, 1), got {sizes!r}")
+    if not isinstance(sizes, list) or not sizes or any(not 0 < _number("curve.sizes", x) < 1 for x in sizes):
+        raise _err("curve.sizes", f"must be a non-empty list of sizes in (0, 1) (no curve: curve.samples = 0), "
+                                  f"got {sizes!r}")
     curve = Curve(sizes=tuple(float(x) for x in sizes),
                   samples=_int("curve.samples", c.get("samples", bc.samples), 0))
 
