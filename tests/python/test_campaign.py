@@ -15,6 +15,7 @@ import re
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -23,7 +24,8 @@ import pytest
 
 from uuvfmu import AXES, names
 from uuvfmu.campaign import Config, ConfigError, config as cfg, load_config, requests, rerun, run_campaign
-from uuvfmu.campaign.execute import read_records
+from uuvfmu.campaign.execute import (PAYLOAD_KEEP, Payload, _materialize, payload_root, prune_payloads,
+                                     read_records)
 from uuvfmu.campaign.samples import axes as make_axes, plant_seed, samples as make_samples
 
 REPO = Path(__file__).resolve().parents[2]
@@ -309,6 +311,28 @@ def test_the_documented_defaults_are_the_codes():
     block = re.search(r"These are the defaults.*?```toml\n(.*?)```", doc, re.S)
     assert block, "docs/CAMPAIGN.md: no defaults block"
     assert cfg.from_dict(tomllib.loads(block.group(1))) == Config()
+
+
+def test_stale_payload_folders_are_removed_and_those_in_use_kept(tmp_path, monkeypatch):
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    root = payload_root()
+    now = time.time()
+    for name, age in (("stale", PAYLOAD_KEEP + 60), ("recent", PAYLOAD_KEEP - 60)):
+        (root / name).mkdir(parents=True)
+        (root / name / "plant.fmu").write_bytes(b"x")
+        os.utime(root / name, (now - age, now - age))
+    payload = Payload({"plant.fmu": b"plant", "controller.fmu": b"controller"})
+    d = _materialize(payload)
+    assert sorted(p.name for p in root.iterdir()) == sorted(["recent", d.name])
+    assert (d / "plant.fmu").read_bytes() == b"plant" and now - d.stat().st_mtime < 60
+    # using a folder marks it: an old one in use is fresh again, and kept by another's pruning
+    old = now - 2 * PAYLOAD_KEEP
+    os.utime(d, (old, old))
+    assert _materialize(payload) == d and now - d.stat().st_mtime < 60
+    assert prune_payloads(root / "recent") == [] and d.is_dir()
+    # left unused, it goes
+    os.utime(d, (old, old))
+    assert prune_payloads(root / "recent") == [d] and not d.exists()
 
 
 def test_the_first_order_index_sees_what_a_rank_correlation_misses():

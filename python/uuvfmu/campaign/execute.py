@@ -8,7 +8,9 @@ is never recorded again.
 
 Worker side (`run_chunk`): the FMUs and the Rust worker program travel with the tasks, as one
 `Payload` scattered to every worker once, and are written to a per-user temporary folder on
-the worker (keyed by their sha256), so a remote cluster needs only this Python package.
+the worker (keyed by their sha256), so a remote cluster needs only this Python package. Every
+chunk marks its folder as used; a folder no chunk used for PAYLOAD_KEEP seconds (a campaign
+long finished, FMUs since rebuilt) is removed when a worker on that machine writes another.
 Each worker process keeps one master for its life:
   * "rust": a `uuv-campaign-worker` process (uuv_master::campaign), one JSON line per run
     each way; it exits when its Dask worker does (its stdin closes);
@@ -25,6 +27,7 @@ import hashlib
 import json
 import math
 import os
+import shutil
 import socket
 import subprocess
 import tempfile
@@ -85,10 +88,47 @@ class Payload:
 
 # ----------------------------------------------------------------------------- worker side
 
+# A payload folder unused this long is stale (a day: far longer than any pause between the
+# chunks of a running campaign, which mark their folder at every chunk).
+PAYLOAD_KEEP = 24 * 3600.0
+
+
+def payload_root() -> Path:
+    """This machine's payload folders, one per payload digest."""
+    return Path(tempfile.gettempdir()) / f"uuvfmu-campaign-{os.getuid()}"
+
+
+def prune_payloads(keep: Path, now: float | None = None) -> list[Path]:
+    """Removes the payload folders beside `keep` that no chunk has used for PAYLOAD_KEEP
+    seconds; returns them. Folders are shared by every campaign with the same files, so one
+    in use is never removed: its mark is fresh."""
+    now = time.time() if now is None else now
+    gone = []
+    for d in keep.parent.iterdir():
+        try:
+            stale = d != keep and d.is_dir() and now - d.stat().st_mtime > PAYLOAD_KEEP
+        except FileNotFoundError:   # another worker removed it just now
+            continue
+        if stale:
+            shutil.rmtree(d, ignore_errors=True)
+            gone.append(d)
+    return gone
+
+
+def _mark_used(d: Path) -> None:
+    try:
+        os.utime(d)
+    except FileNotFoundError:   # removed as stale: the next chunk writes it again
+        pass
+
+
 def _materialize(p: Payload) -> Path:
-    """The payload's files in a folder of this machine (written once, atomically)."""
-    d = Path(tempfile.gettempdir()) / f"uuvfmu-campaign-{os.getuid()}" / p.digest[:24]
+    """The payload's files in a folder of this machine (written once, atomically); removes
+    the stale folders beside it."""
+    d = payload_root() / p.digest[:24]
     d.mkdir(parents=True, exist_ok=True)
+    _mark_used(d)
+    prune_payloads(d)
     for name, data in p.files.items():
         target = d / name
         if not target.is_file() or target.stat().st_size != len(data):
@@ -104,6 +144,7 @@ class _RustMaster:
     """One uuv-campaign-worker process."""
 
     def __init__(self, d: Path) -> None:
+        self.dir = d
         self.proc = subprocess.Popen(
             [str(d / WORKER_PROGRAM), str(d / "plant.fmu"), str(d / "controller.fmu")],
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -137,6 +178,7 @@ class _FmpyMaster:
     """fmpy FMU2Slave instances kept between runs, stepped by uuvfmu.master's loop."""
 
     def __init__(self, d: Path) -> None:
+        self.dir = d
         self.plant_fmu, self.controller_fmu = str(d / "plant.fmu"), str(d / "controller.fmu")
         self.thrusters_fmu = str(d / "thrusters.fmu")
         self.slaves: tuple[Any, Any] | None = None
@@ -254,10 +296,12 @@ def run_chunk(payload: Payload, master: str, requests: list[Request]) -> list[Re
     """A Dask task: the runs of one chunk on this worker's kept master."""
     key = (payload.digest, master)
     m = getattr(_LOCAL, "masters", {}).get(key)
-    if m is None or not m.alive():
+    if m is None or not m.alive() or not m.dir.is_dir():
         d = _materialize(payload)
         m = _RustMaster(d) if master == "rust" else _FmpyMaster(d)
         _LOCAL.masters = {**getattr(_LOCAL, "masters", {}), key: m}
+    else:
+        _mark_used(m.dir)
     try:
         out = m.run(requests)
     except RuntimeError as e:
