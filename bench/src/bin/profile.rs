@@ -9,7 +9,8 @@
 //!
 //! `profile plant-fmu 2000 8`: 8 RK4 sub-steps per step. Variants: plant-direct, plant-fmu, ftdsmc-direct, ftdsmc-fmu, pd-direct, pd-fmu,
 //! loop-direct, loop-fmu (the FTDSMC closed loop), and the floors of `uuv_bench::floor`:
-//! floor-plant, floor-controller, checked-plant, checked-controller.
+//! floor-plant, floor-controller, checked-plant, checked-controller. `plant-fmu-noise`: plant-fmu
+//! with the Gauss-Markov current and the measurement noise on every channel switched on.
 //!
 //! FMI 3.0 (the same shared libraries, packaged as FMI 3.0 in `target/fmu/fmi3/`): plant-fmu3, ftdsmc-fmu3,
 //! pd-fmu3, loop-fmu3, pd-loop-fmu, pd-loop-fmu3, and both closed loops in one run,
@@ -30,9 +31,11 @@ use std::hint::black_box;
 use uuv::plant::PlantConfig;
 use uuv_bench::floor::{Checked, CheckedCalls, FMI_OK, Floor, FloorCalls};
 use uuv_bench::{
-    DirectController, DirectPlant, FmuClosedLoop, FmuClosedLoop3, FmuController, FmuController3,
-    FmuPlant, FmuPlant3, Fmus, Fmus3, H, Mode, Recorded, direct_closed_loop, fmi3_loop_equals_fmi2,
+    Calls, DirectController, DirectPlant, Fmu, FmuClosedLoop, FmuClosedLoop3, FmuController,
+    FmuController3, FmuPlant, FmuPlant3, Fmus, Fmus3, H, Host, Mode, Recorded, direct_closed_loop,
+    fmi3_loop_equals_fmi2, plant_vr,
 };
+use uuv_fmu_vr::consecutive;
 
 /// The measured part: `valgrind --tool=callgrind --toggle-collect='*measured*'` counts only
 /// this (set-up and the recorded inputs excluded).
@@ -57,7 +60,8 @@ fn measured_fmi3(lp: &mut FmuClosedLoop3, n: u64) -> [f64; 5] {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: profile VARIANT STEPS [SUBSTEPS] (VARIANT: plant-direct plant-fmu ftdsmc-direct \
+    let usage = "usage: profile VARIANT STEPS [SUBSTEPS] (VARIANT: plant-direct plant-fmu \
+                 plant-fmu-noise ftdsmc-direct \
                  ftdsmc-fmu pd-direct pd-fmu loop-direct loop-fmu floor-plant floor-controller \
                  checked-plant checked-controller plant-fmu3 ftdsmc-fmu3 pd-fmu3 loop-fmu3 \
                  pd-loop-fmu pd-loop-fmu3 loops-fmi2-fmi3 pd-loops-fmi2-fmi3)";
@@ -95,6 +99,34 @@ fn main() {
         }
         "plant-fmu" => {
             let mut p = FmuPlant::new(&fmus.plant, H, Some(H / substeps as f64)).unwrap();
+            measured(n, |k| {
+                black_box(p.step(&rec.tau[k % m]));
+            });
+        }
+        "plant-fmu-noise" => {
+            // Every random path of a step: the current's Gauss-Markov part (3 draws) and the
+            // noise of the 15 measured outputs (15 draws).
+            let inst = fmus
+                .plant
+                .initialized("plant", None, |p| {
+                    p.set(&[Fmu::MAX_STEP], &[H / substeps as f64])?;
+                    p.set(&consecutive::<3>(plant_vr::CURRENT_GM_STD), &[0.05; 3])?;
+                    for std in [
+                        plant_vr::ETA_NOISE_STD,
+                        plant_vr::ETA_DOT_NOISE_STD,
+                        plant_vr::ETA_DDOT_NOISE_STD,
+                    ] {
+                        p.set(&consecutive::<5>(std), &[0.01; 5])?;
+                    }
+                    Ok(())
+                })
+                .unwrap();
+            let mut p = FmuPlant::<Fmu> {
+                inst,
+                out: [0.0; 20],
+                k: 0,
+                h: H,
+            };
             measured(n, |k| {
                 black_box(p.step(&rec.tau[k % m]));
             });
