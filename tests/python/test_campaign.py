@@ -140,7 +140,7 @@ def test_ctrl_c_stops_the_command_cleanly_and_resume_continues(tmp_path):
 
 def test_a_worker_killed_mid_campaign_and_every_run_exactly_once(reference, tmp_path):
     from dask.distributed import Client, LocalCluster
-    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
                            silence_logs=50)
     client = Client(cluster)
     try:

@@ -372,8 +372,10 @@ def execute(config: Config, requests: Sequence[Request], runs_path: Path, payloa
             if scheduler:
                 client = Client(scheduler)
             else:
+                # The scheduler's HTTP endpoint on a free port: with None it still takes 8787
+                # (and warns when another cluster, e.g. a second campaign, has it).
                 cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                       dashboard_address=None, silence_logs=50)
+                                       dashboard_address=":0", silence_logs=50)
                 own.append(cluster)
                 client = Client(cluster)
             own.insert(0, client)
