@@ -67,10 +67,9 @@ def clopper_pearson(k: int, n: int, level: float = 0.95) -> tuple[float, float]:
     return lo, hi
 
 
-@dataclass(frozen=True)
-class Proportion:
-    controller: str
-    size: float
+class SuccessShare:
+    """What a success proportion has (the dataclasses below): successes of runs, the 95 %
+    Clopper-Pearson interval [low, high], and the estimate p (NaN without runs)."""
     runs: int
     successes: int
     low: float
@@ -79,6 +78,16 @@ class Proportion:
     @property
     def p(self) -> float:
         return self.successes / self.runs if self.runs else math.nan
+
+
+@dataclass(frozen=True)
+class Proportion(SuccessShare):
+    controller: str
+    size: float
+    runs: int
+    successes: int
+    low: float
+    high: float
 
 
 def proportion(table: Sequence[Row], controller: str, stage: str, size: float) -> Proportion:
@@ -167,7 +176,7 @@ def drivers(table: Sequence[Row], params: Sequence[str], controller: str) -> lis
 
 
 @dataclass(frozen=True)
-class FailedThruster:
+class FailedThruster(SuccessShare):
     controller: str
     thruster: int         # 0 = none failed
     runs: int
@@ -177,10 +186,6 @@ class FailedThruster:
     successes: int
     low: float
     high: float
-
-    @property
-    def p(self) -> float:
-        return self.successes / self.runs if self.runs else math.nan
 
 
 def by_failed_thruster(config: Config, table: Sequence[Row]) -> list[FailedThruster]:
@@ -289,7 +294,7 @@ def fig_robustness(path: Path, config: Config, curve: Sequence[Proportion]) -> N
 
 # ------------------------------------------------------------------------------------- report
 
-def _fmt_p(p: Proportion | FailedThruster) -> str:
+def _fmt_p(p: SuccessShare) -> str:
     if not p.runs:
         return "-"
     return f"{p.successes}/{p.runs} = {p.p:.3f} [{p.low:.3f}, {p.high:.3f}]"
