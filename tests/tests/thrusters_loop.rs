@@ -64,14 +64,22 @@ fn steps(case: &Case) -> usize {
     (case.t_end / H).round() as usize
 }
 
+impl Recorded {
+    /// Empty, with room for the n + 1 samples of a `case` of n steps.
+    fn for_case(case: &Case) -> Recorded {
+        let n = steps(case);
+        Recorded {
+            samples: Vec::with_capacity(n + 1),
+            thrusters: Vec::with_capacity(n + 1),
+            stopped: None,
+        }
+    }
+}
+
 /// Steps `lp` through `case`, recording what the master returns.
 fn drive<P: CsSlave, C: CsSlave, T: CsSlave>(mut lp: ClosedLoop<P, C, T>, case: &Case) -> Recorded {
     let n = steps(case);
-    let mut r = Recorded {
-        samples: Vec::with_capacity(n + 1),
-        thrusters: Vec::with_capacity(n + 1),
-        stopped: None,
-    };
+    let mut r = Recorded::for_case(case);
     for k in 0..=n {
         let s = if k < n { lp.step() } else { lp.sample() };
         match s {
@@ -262,11 +270,7 @@ impl Reference {
     fn run(case: &Case) -> Recorded {
         let mut lib = Reference::new(case);
         let n = steps(case);
-        let mut r = Recorded {
-            samples: Vec::with_capacity(n + 1),
-            thrusters: Vec::with_capacity(n + 1),
-            stopped: None,
-        };
+        let mut r = Recorded::for_case(case);
         for k in 0..=n {
             let x = if k < n {
                 lib.step()
