@@ -300,9 +300,9 @@ def _fmt_p(p: SuccessShare) -> str:
     return f"{p.successes}/{p.runs} = {p.p:.3f} [{p.low:.3f}, {p.high:.3f}]"
 
 
-def _fmt_e(x: float | None) -> str:
-    """A late RMS, or "-" where there is none (no run ended OK)."""
-    return "-" if x is None else f"{x:.3e}"
+def _fmt_e(x: float) -> str:
+    """A late RMS, or "-" where there is none (NaN: no run ended OK)."""
+    return "-" if math.isnan(x) else f"{x:.3e}"
 
 
 def _cell(x: float) -> str:
@@ -330,7 +330,7 @@ def headline(config: Config, table: Sequence[Row], curve: Sequence[Proportion]) 
         lines.append(
             f"| {c.upper()} | {len(sel)} | {n['ok']} | {n['discarded']} | {n['failed']} | "
             f"{_fmt_p(proportion(table, c, 'main', config.perturbation.size))} | "
-            f"{_fmt_e(float(np.median(ok)) if ok else None)} | {_fmt_e(max(ok) if ok else None)} | "
+            f"{_fmt_e(float(np.median(ok)) if ok else math.nan)} | {_fmt_e(max(ok) if ok else math.nan)} | "
             f"{_breaking_point_text(config, curve, c)} |")
     return "\n".join(lines)
 
@@ -421,8 +421,7 @@ def report(config: Config, table: Sequence[Row], params: Sequence[str], curve: S
         md += [f"### {c.upper()}", "", "| sample_id | outcome | worst-axis late RMS | message |", "|---|---|---|---|"]
         for r in worst_cases(table, c):
             msg = (r["message"][:90] + "...") if len(r["message"]) > 90 else r["message"]
-            rms = r["worst_late_rms"]
-            md.append(f"| {r['sample_id']} | {r['outcome']} | {_fmt_e(None if math.isnan(rms) else rms)} | {msg} |")
+            md.append(f"| {r['sample_id']} | {r['outcome']} | {_fmt_e(r['worst_late_rms'])} | {msg} |")
         md.append("")
     md += ["## Execution", "",
            f"{execution.get('runs', 0)} runs with the {config.master} master on {execution.get('workers', 0)} Dask "
