@@ -17,6 +17,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import tomllib
 from pathlib import Path
 
 import pyarrow.parquet as pq
@@ -26,12 +27,18 @@ from uuvfmu import AXES, names
 from uuvfmu.campaign import Config, ConfigError, config as cfg, load_config, requests, rerun, run_campaign
 from uuvfmu.campaign.execute import (PAYLOAD_KEEP, Payload, _materialize, payload_root, prune_payloads,
                                      read_records)
-from uuvfmu.campaign.samples import axes as make_axes, plant_seed, samples as make_samples
+from uuvfmu.campaign.samples import axes as make_axes, plant_seed, sample_seed, samples as make_samples
 
 REPO = Path(__file__).resolve().parents[2]
 
+# The curves' CSV columns after their value's (size, disturbance_scale): P(success) with its
+# interval, then the runs that reached t_end and the quantiles of their worst-axis late RMS.
+CURVE_COLUMNS = "runs,successes,p_success,ci_low,ci_high,reached,q10,q25,q50,q75,q90"
+
+# No disturbance curve: a configuration of the campaign before it had one.
+NO_DC = cfg.DisturbanceCurve(samples=0)
 # 12 samples (6 main, 3 x 2 curve), 24 runs of 2 s
-TINY = Config(samples=6, t_end=2.0, chunk=2, curve=cfg.Curve(sizes=(0.2, 0.6), samples=3))
+TINY = Config(samples=6, t_end=2.0, chunk=2, curve=cfg.Curve(sizes=(0.2, 0.6), samples=3), disturbance_curve=NO_DC)
 
 
 @pytest.fixture(scope="session", autouse=True)
@@ -80,7 +87,14 @@ def test_a_tiny_campaign_end_to_end(reference, plant_fmu):
     assert "| FTDSMC | 6 | 6 | 0 | 0 |" in report
     assert all(h in report for h in ("## Robustness curve", "## What drives the worst cases", "## Worst cases"))
     rob = (out / "robustness.csv").read_text().splitlines()
-    assert rob[0] == "controller,size,runs,successes,p_success,ci_low,ci_high" and len(rob) == 5
+    assert rob[0] == f"controller,size,{CURVE_COLUMNS}" and len(rob) == 5
+    # the figures' numbers next to them
+    assert (out / "ecdf.csv").read_text().startswith("controller,worst_late_rms,fraction\n")
+    assert (out / "drivers.csv").read_text().startswith("controller,rank,parameter,sobol,spearman\n")
+    # no disturbance curve: its CSV is the header alone, no figure, and the report says so
+    assert (out / "disturbance_curve.csv").read_text().splitlines() == [f"controller,disturbance_scale,{CURVE_COLUMNS}"]
+    assert not (out / "disturbance_curve.png").exists()
+    assert "Not run (`disturbance_curve.samples = 0`)." in report
 
 
 def test_the_tables_do_not_depend_on_workers_or_chunks(reference, tmp_path):
@@ -117,7 +131,7 @@ def test_resume_after_an_interruption_recomputes_nothing_finished(reference, tmp
 def test_ctrl_c_stops_the_command_cleanly_and_resume_continues(tmp_path):
     out = tmp_path / "c"
     cfg_file = cfg.write(Config(samples=10, t_end=50.0, chunk=1, controllers=("ftdsmc",),
-                                curve=cfg.Curve(samples=0)), tmp_path / "c.toml")
+                                curve=cfg.Curve(samples=0), disturbance_curve=NO_DC), tmp_path / "c.toml")
     cmd = [sys.executable, "-m", "uuvfmu.cli", "campaign", "--config", str(cfg_file), "--out", str(out),
            "--workers", "1", "--no-progress"]
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -169,7 +183,7 @@ def test_a_worker_killed_mid_campaign_and_every_run_exactly_once(reference, tmp_
 
 def test_a_capsizing_sample_is_discarded_with_the_fmus_message(tmp_path):
     # Centre of buoyancy below the centre of gravity, no pitch authority: every vehicle capsizes.
-    config = Config(samples=3, t_end=10.0, curve=cfg.Curve(samples=0),
+    config = Config(samples=3, t_end=10.0, curve=cfg.Curve(samples=0), disturbance_curve=NO_DC,
                     fixed={"plant": {"zb": 0.05},
                            "controller": {"saturation_enabled": True, "tau_max[4]": 0.001}})
     s, out = _campaign(tmp_path / "c", config, workers=1)
@@ -184,12 +198,12 @@ def test_a_capsizing_sample_is_discarded_with_the_fmus_message(tmp_path):
     assert "| FTDSMC | 3 | 0 | 3 | 0 | 0/3 = 0.000 [0.000, 0.708] | - | - | - |" in report
     assert "nan" not in report.lower() and "Not run (`curve.samples = 0`)." in report
     assert "robustness.png" not in report and not (out / "robustness.png").exists()
-    assert (out / "robustness.csv").read_text().splitlines() == [
-        "controller,size,runs,successes,p_success,ci_low,ci_high"]
+    assert (out / "robustness.csv").read_text().splitlines() == [f"controller,size,{CURVE_COLUMNS}"]
 
 
 def test_a_campaign_of_the_curve_alone_links_only_the_figures_it_draws(tmp_path):
-    config = Config(samples=0, t_end=2.0, controllers=("ftdsmc",), curve=cfg.Curve(sizes=(0.2,), samples=2))
+    config = Config(samples=0, t_end=2.0, controllers=("ftdsmc",), curve=cfg.Curve(sizes=(0.2,), samples=2),
+                    disturbance_curve=NO_DC)
     s, out = _campaign(tmp_path / "c", config, workers=1)
     assert s.complete and s.runs == 2
     report = (out / "report.md").read_text()
@@ -221,7 +235,7 @@ def _same_runs(a: list[dict], b: list[dict]) -> None:
 
 def test_the_fmpy_master_gives_the_rust_masters_table(tmp_path):
     # Every optional axis on: communication steps, saturation, the one-step delay.
-    config = Config(samples=4, t_end=2.0, chunk=2, curve=cfg.Curve(samples=0),
+    config = Config(samples=4, t_end=2.0, chunk=2, curve=cfg.Curve(samples=0), disturbance_curve=NO_DC,
                     optional=cfg.OptionalAxes(h=(1e-3, 2e-3), saturation=(0.5, 2.0), delay=True))
     _, rust = _campaign(tmp_path / "rust", config, workers=1)
     _, fmpy = _campaign(tmp_path / "fmpy", config.with_(master="fmpy"), workers=1)
@@ -272,6 +286,34 @@ def test_bad_configurations_are_errors_naming_the_key(tmp_path):
         "[optional.noise]\neta_ddot_bias = [0.1, 0.1, 0.1, 0.1, \"x\"]\n":
             "optional.noise.eta_ddot_bias: must be a finite number",
         "[optional.noise]\nstd = 0.1\n": "optional.noise.std: unknown key",
+        # the disturbance curve
+        "disturbance_curve = 3\n": "disturbance_curve: must be a table",
+        "[disturbance_curve]\nscale = [1.0]\n": "disturbance_curve.scale: unknown key (known: samples, scales)",
+        "[disturbance_curve]\nscales = []\n": "disturbance_curve.scales: must be a non-empty list of distinct "
+                                                "scales >= 0",
+        "[disturbance_curve]\nscales = [1.0, 2.0, 1.0]\n": "disturbance_curve.scales: must be a non-empty list of "
+                                                            "distinct",
+        "[disturbance_curve]\nscales = [-0.5, 1.0]\n": "disturbance_curve.scales: must be a non-empty list",
+        "[disturbance_curve]\nscales = [1.0, \"x\"]\n": "disturbance_curve.scales: must be a finite number",
+        "[disturbance_curve]\nsamples = 2.5\n": "disturbance_curve.samples: must be an integer >= 0",
+        "[fixed.plant]\ndisturbance_scale = 2.0\n":
+            "disturbance_curve: fixed.plant.disturbance_scale would override the curve's scales",
+        # the thruster FMU's allocation, failure time and tau_applied
+        "[optional]\nallocation = [3]\n":
+            "optional.allocation: must be a list of distinct allocations (1 = direct, 2 = prioritized)",
+        "[optional]\nallocation = [2, 2]\n": "optional.allocation: must be a list of distinct allocations",
+        "[optional]\nallocation = [1.0]\n": "optional.allocation: must be a list of distinct allocations",
+        "[optional]\nallocation = 2\n": "optional.allocation: must be a list of distinct allocations",
+        "[optional]\nallocation = [1, 2]\n[fixed.thrusters]\nallocation = 1\n":
+            "optional.allocation: sampled, and fixed.thrusters.allocation would override it",
+        "[optional]\nthrusters = true\nfailure_time = [1.0, 2.0]\n": "optional.failure_time: needs "
+                                                                      "optional.failed_thruster",
+        "[optional]\nfailed_thruster = [3]\nfailure_time = [50.0, 150.0]\n":
+            "optional.failure_time: must be [low, high] with 0.0 <= low <= high <= 100.0",
+        "[optional]\nfailed_thruster = [3]\nfailure_time = [5.0]\n": "optional.failure_time: must be [low, high]",
+        "[optional]\ntau_applied = \"yes\"\n": "optional.tau_applied: must be true or false",
+        "master = \"fmpy\"\n[optional]\nthrusters = true\n":
+            "optional.tau_applied: the fmpy master does not wire the thrusters' tau",
         "seed = \n": "not valid TOML",     # last: the command below reads this file
     }
     for text, msg in cases.items():
@@ -382,9 +424,10 @@ def test_a_campaign_on_an_existing_cluster_by_its_scheduler_address(reference, t
 # ----------------------------------------------------------------------- issue 16's axes
 
 # Every new axis on (and the thruster FMU with a failed thruster on half of the samples).
+# Without tau_applied: the requests of the campaign before that option.
 ISSUE16 = cfg.OptionalAxes(failed_thruster=(1, 2, 3, 4, 5, 6, 7, 8), failure_probability=0.5,
                            current=cfg.Current(speed=(0.0, 0.3), down=(-0.02, 0.02), gm_std=(0.0, 0.05)),
-                           noise=cfg.Noise(scale=(0.0, 0.5)))
+                           noise=cfg.Noise(scale=(0.0, 0.5)), tau_applied=False)
 NEW_AXES = ["current_speed", "current_heading", "current_down", "current_gm_std", "noise_scale", "thruster_failed"]
 
 
@@ -404,7 +447,7 @@ def test_the_default_campaign_has_no_new_axis_and_its_requests_are_as_before(ref
 
 
 def test_the_new_axes_are_sampled_and_reach_the_fmus_by_name(plant_fmu, controller_fmu, thrusters_fmu):
-    config = Config(samples=40, t_end=2.0, curve=cfg.Curve(samples=0), optional=ISSUE16)
+    config = Config(samples=40, t_end=2.0, curve=cfg.Curve(samples=0), disturbance_curve=NO_DC, optional=ISSUE16)
     ss = make_samples(config, plant_fmu)
     assert [a.name for a in make_axes(config, plant_fmu)][-6:] == NEW_AXES
     reqs = requests(config, ss, plant_fmu, controller_fmu, thrusters_fmu)
@@ -445,7 +488,8 @@ def _table(out: Path) -> list[dict]:
 @pytest.fixture(scope="module")
 def issue16(tmp_path_factory) -> Path:
     """Every new axis on: 16 main samples of 10 s, rust master."""
-    config = Config(samples=16, t_end=10.0, chunk=4, curve=cfg.Curve(samples=0), optional=ISSUE16)
+    config = Config(samples=16, t_end=10.0, chunk=4, curve=cfg.Curve(samples=0), disturbance_curve=NO_DC,
+                    optional=ISSUE16)
     s, out = _campaign(tmp_path_factory.mktemp("i16") / "c", config, workers=2)
     assert s.complete and s.computed == s.runs == 32
     return out
@@ -502,7 +546,8 @@ def test_a_campaign_with_the_new_axes_is_deterministic(issue16, tmp_path):
 def test_the_noise_and_the_current_change_the_runs(tmp_path, plant_fmu, controller_fmu):
     # Measurement noise at the base specification: each run against the same request with the
     # noise std zeroed, through the worker directly.
-    base = Config(samples=4, t_end=10.0, chunk=4, controllers=("ftdsmc",), curve=cfg.Curve(samples=0))
+    base = Config(samples=4, t_end=10.0, chunk=4, controllers=("ftdsmc",), curve=cfg.Curve(samples=0),
+                  disturbance_curve=NO_DC)
     noisy = base.with_(optional={"noise": {"scale": [1.0, 1.0]}})
     _, out = _campaign(tmp_path / "noisy", noisy, workers=1)
     table = _table(out)
@@ -533,8 +578,8 @@ def test_the_noise_and_the_current_change_the_runs(tmp_path, plant_fmu, controll
 
 def test_the_fmpy_master_gives_the_rust_masters_table_with_the_new_axes(tmp_path):
     # Every new axis (and the issue-15 ones) through both masters: the same trajectories.
-    config = Config(samples=6, t_end=2.0, chunk=2, curve=cfg.Curve(samples=0),
-                    optional=cfg.OptionalAxes(h=(1e-3, 2e-3), delay=True, failed_thruster=(0, 2, 7),
+    config = Config(samples=6, t_end=2.0, chunk=2, curve=cfg.Curve(samples=0), disturbance_curve=NO_DC,
+                    optional=cfg.OptionalAxes(h=(1e-3, 2e-3), delay=True, failed_thruster=(0, 2, 7), tau_applied=False,
                                               current=cfg.Current(speed=(0.0, 0.3), gm_std=(0.0, 0.05)),
                                               noise=cfg.Noise(scale=(0.0, 1.0))))
     _, rust = _campaign(tmp_path / "rust", config, workers=1)
@@ -552,3 +597,202 @@ def test_the_documented_campaign_files_are_valid_configurations(path):
     """docs/campaigns/*.toml, which the README runs, load without a ConfigError."""
     c = cfg.load(path)
     assert c.samples > 0
+
+
+# ----------------------------------------------------------------------- the disturbance curve
+
+def test_the_default_campaign_has_a_disturbance_curve_after_the_robustness_curve(plant_fmu):
+    c = Config()
+    assert c.disturbance_curve.samples == 50 and min(c.disturbance_curve.scales) == 0.5
+    assert max(c.disturbance_curve.scales) == 3.0 and 1.6 in c.disturbance_curve.scales
+    ss = make_samples(c, plant_fmu)
+    first = c.samples + len(c.curve.sizes) * c.curve.samples
+    assert first == 2600 and [s.id for s in ss] == list(range(len(ss)))
+    assert {s.stage for s in ss[first:]} == {"disturbance"} and "disturbance" not in {s.stage for s in ss[:first]}
+    # the run count docs/CAMPAIGN.md states
+    runs = len(ss) * len(c.controllers)
+    assert runs == 6200
+    assert "6,200 runs" in (REPO / "docs" / "CAMPAIGN.md").read_text()
+
+
+def test_the_disturbance_curve_keeps_every_other_sample_and_request(plant_fmu, controller_fmu):
+    # TINY with a disturbance curve of 4 vehicles at 3 scales: 12 samples after TINY's 12
+    dc = TINY.with_(disturbance_curve={"scales": [0.5, 1.0, 2.0], "samples": 4})
+    a, b = make_samples(TINY, plant_fmu), make_samples(dc, plant_fmu)
+    assert len(b) == len(a) + 12 and b[:len(a)] == a
+    ra, rb = (requests(x, y, plant_fmu, controller_fmu) for x, y in ((TINY, a), (dc, b)))
+    assert json.dumps(rb[:len(ra)]) == json.dumps(ra)            # every existing request, bit for bit
+    tail = b[len(a):]
+    assert [s.id for s in tail] == list(range(12, 24))
+    assert {s.stage for s in tail} == {"disturbance"} and {s.size for s in tail} == {TINY.perturbation.size}
+    assert [s.values["disturbance_scale"] for s in tail] == [0.5] * 4 + [1.0] * 4 + [2.0] * 4
+    # the same 4 vehicles at every scale: only the scale differs; a design of its own
+    others = [{k: v for k, v in s.values.items() if k != "disturbance_scale"} for s in tail]
+    assert others[:4] == others[4:8] == others[8:] and len({o["m"] for o in others[:4]}) == 4
+    assert not {o["m"] for o in others} & {s.values["m"] for s in a}
+    nominal = float(names.variables(plant_fmu)["m"].start)
+    assert all(abs(o["m"] / nominal - 1) <= TINY.perturbation.size for o in others)
+    # Latin hypercube: each of the 4 vehicles in its own quarter of the phase range
+    width = TINY.perturbation.disturbance_phase[1] / 4
+    assert sorted(int(o["disturbance_phase"] // width) for o in others[:4]) == [0, 1, 2, 3]
+    # each sample its own seed; the plant gets the curve's scale
+    assert [s.seed for s in tail] == [sample_seed(dc, i) for i in range(12, 24)]
+    for s, r in zip(tail, rb[2 * len(a)::2], strict=True):
+        assert r["run"] == f"{s.id}/ftdsmc" and r["plant"]["disturbance_scale"] == s.values["disturbance_scale"]
+    # switched off, the campaign is TINY's
+    assert make_samples(dc.with_(disturbance_curve={"samples": 0}), plant_fmu) == a
+
+
+# 3 main samples and 3 vehicles at 3 disturbance scales: 12 samples, 24 runs of 4 s
+DISTURBANCE = Config(samples=3, t_end=4.0, chunk=4, curve=cfg.Curve(samples=0),
+                     disturbance_curve=cfg.DisturbanceCurve(scales=(0.5, 1.0, 3.0), samples=3))
+
+
+def _curve_csv(path: Path) -> list[dict[str, str]]:
+    import csv
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_a_campaign_with_the_disturbance_curve_writes_its_table_figure_and_report(tmp_path):
+    import numpy as np
+    from matplotlib.image import imread
+
+    from uuvfmu.campaign.analysis import QUANTILES, breaking_point, clopper_pearson, disturbance
+    s, out = _campaign(tmp_path / "c", DISTURBANCE, workers=2)
+    assert s.complete and s.runs == 24
+    t = _table(out)
+    dist = [r for r in t if r["stage"] == "disturbance"]
+    assert len(dist) == 18 and {r["sample_id"] for r in dist} == set(range(3, 12))
+    samples_csv = (out / "samples.csv").read_text().splitlines()
+    assert sum(",disturbance," in x for x in samples_csv) == 9
+    # the CSV: the numbers of the figure, consistent with the run table
+    rows_ = _curve_csv(out / "disturbance_curve.csv")
+    assert ",".join(rows_[0]) == f"controller,disturbance_scale,{CURVE_COLUMNS}"
+    assert [(r["controller"], float(r["disturbance_scale"])) for r in rows_] == [
+        (c, x) for c in ("ftdsmc", "pd") for x in (0.5, 1.0, 3.0)]
+    for r in rows_:
+        sel = [x for x in dist if x["controller"] == r["controller"]
+               and x["disturbance_scale"] == float(r["disturbance_scale"])]
+        k, ok = sum(x["success"] for x in sel), [x["worst_late_rms"] for x in sel if x["outcome"] == "ok"]
+        assert int(r["runs"]) == len(sel) == 3 and int(r["successes"]) == k and int(r["reached"]) == len(ok)
+        lo, hi = clopper_pearson(k, 3)
+        assert r["p_success"] == f"{k / 3:.6f}" and r["ci_low"] == f"{lo:.6f}" and r["ci_high"] == f"{hi:.6f}"
+        want = np.quantile(ok, QUANTILES) if ok else [math.nan] * 5
+        for q, w in zip(("q10", "q25", "q50", "q75", "q90"), want):
+            assert (r[q] == "") if math.isnan(w) else float(r[q]) == w, (r, q)
+        assert ok and float(r["q10"]) <= float(r["q50"]) <= float(r["q90"])
+    # the figure: two panels side by side
+    img = imread(out / "disturbance_curve.png")
+    assert img.shape[1] > 2 * img.shape[0]
+    # the report: the curve's table and breaking scale, as the robustness curve's
+    report = (out / "report.md").read_text()
+    assert "## Disturbance curve" in report and "![disturbance curve](disturbance_curve.png)" in report
+    assert "breaking disturbance scale |" in report and "nan" not in report.lower()
+    points = disturbance(DISTURBANCE, t)
+    for c in DISTURBANCE.controllers:
+        bp = breaking_point(points, c)
+        text = "none up to 3" if bp is None else f"{bp:g}"
+        assert f"- {c.upper()}: breaking disturbance scale {text}" in report
+        assert re.search(rf"\| {c.upper()} \| 3 \| .* \| {re.escape(text)} \|\n", report), report
+        for p in (p for p in points if p.controller == c):
+            assert f"| {c.upper()} | {p.x:g} | {p.successes}/3 = " in report
+    # the main stage is its own: 3 samples at the sampled scales
+    assert {r["stage"] for r in t if r["sample_id"] < 3} == {"main"}
+
+
+# ----------------------------------------------------------- the thruster FMU's new parameters
+
+def test_tau_applied_is_sent_only_with_the_thrusters_and_the_option(plant_fmu, controller_fmu, thrusters_fmu):
+    base = Config(samples=4, t_end=2.0, curve=cfg.Curve(samples=0), disturbance_curve=NO_DC)
+
+    def reqs(c: Config) -> list[dict]:
+        return requests(c, make_samples(c, plant_fmu), plant_fmu, controller_fmu, thrusters_fmu)
+
+    # without the thruster FMU: no key, whatever the option (the default campaign's requests)
+    assert base.optional.tau_applied is True and not any("tau_applied" in r for r in reqs(base))
+    for optional in ({"thrusters": True}, {"failed_thruster": [1, 2]}):
+        on = reqs(base.with_(optional=optional))
+        assert all(r["tau_applied"] is True and "thrusters" in r for r in on)
+        off = reqs(base.with_(optional={**optional, "tau_applied": False}))
+        assert not any("tau_applied" in r for r in off)
+        # nothing else differs
+        assert [{k: v for k, v in r.items() if k != "tau_applied"} for r in on] == off
+    # the worker reads it from the line: JSON true
+    assert '"tau_applied": true' in json.dumps(reqs(base.with_(optional={"thrusters": True}))[0])
+    # it survives config.toml
+    c = base.with_(optional={"thrusters": True, "tau_applied": False})
+    assert cfg.from_dict(tomllib.loads(cfg.to_toml(c))) == c
+
+
+def test_the_fmpy_master_refuses_a_run_with_tau_applied(tmp_path):
+    from uuvfmu.campaign.execute import _FmpyMaster
+    rec = _FmpyMaster(tmp_path)._one({"run": "0/ftdsmc", "t_end": 1.0, "h": 1e-3, "tau_applied": True})
+    assert rec["outcome"] == "failed" and "tau_applied" in rec["message"] and "rust master" in rec["message"]
+
+
+# The thruster FMU's allocation and failure time sampled; a failed thruster 3 or 5 on every sample.
+THRUSTER_OPTIONS = cfg.OptionalAxes(failed_thruster=(3, 5), failure_time=(1.0, 3.0), allocation=(1, 2),
+                                    tau_applied=False)
+
+
+def test_the_allocation_and_the_failure_time_are_sampled_and_reach_the_thruster_fmu(plant_fmu, controller_fmu,
+                                                                                     thrusters_fmu):
+    config = Config(samples=40, t_end=4.0, curve=cfg.Curve(samples=0), disturbance_curve=NO_DC,
+                    optional=THRUSTER_OPTIONS)
+    assert config.optional.uses_thrusters
+    assert [a.name for a in make_axes(config, plant_fmu)][-3:] == ["thruster_failed", "failure_time", "allocation"]
+    ss = make_samples(config, plant_fmu)
+    reqs = requests(config, ss, plant_fmu, controller_fmu, thrusters_fmu)
+    for s, r in zip(ss, reqs[::2], strict=True):
+        v = s.values
+        assert 1.0 <= v["failure_time"] <= 3.0 and v["allocation"] in (1.0, 2.0)
+        assert r["thrusters"] == {"thruster_failed": int(v["thruster_failed"]), "failure_time": v["failure_time"],
+                                  "allocation": int(v["allocation"])}
+        assert isinstance(r["thrusters"]["allocation"], int) and "allocation" not in r["plant"]
+    # Latin hypercube: each method on half of the samples
+    assert [s.values["allocation"] for s in ss].count(1.0) == 20
+    # the allocation alone puts the thruster FMU in the loop; a fixed detection delay reaches it
+    only = config.with_(optional={"allocation": [2]},
+                        fixed={"thrusters": {"detection_delay": 0.5}, "plant": {}, "controller": {}})
+    r = requests(only, make_samples(only, plant_fmu), plant_fmu, controller_fmu, thrusters_fmu)[0]
+    assert r["thrusters"] == {"allocation": 2, "detection_delay": 0.5} and r["tau_applied"] is True
+
+
+def test_a_campaign_with_the_allocation_and_the_failure_time_records_them(tmp_path):
+    config = Config(samples=4, t_end=4.0, chunk=4, curve=cfg.Curve(samples=0), disturbance_curve=NO_DC,
+                    optional=THRUSTER_OPTIONS)
+    s, out = _campaign(tmp_path / "c", config, workers=1)
+    assert s.complete
+    header = (out / "samples.csv").read_text().splitlines()[0].split(",")
+    assert header[-3:] == ["thruster_failed", "failure_time", "allocation"]
+    t = _table(out)
+    assert {r["allocation"] for r in t} == {1.0, 2.0} and all(1.0 <= r["failure_time"] <= 3.0 for r in t)
+    # the allocation is a category: a table of its own, not a driver
+    rows_ = (out / "allocation.csv").read_text().splitlines()
+    assert rows_[0] == "controller,allocation,runs,ok,discarded,failed,successes,p_success,ci_low,ci_high"
+    for line in rows_[1:]:
+        c, k, n = line.split(",")[:3]
+        assert int(n) == sum(r["controller"] == c and r["allocation"] == float(k) for r in t) == 2
+    report = (out / "report.md").read_text()
+    assert "## Allocation" in report and "| FTDSMC | 2 (prioritized) | 2 |" in report
+    assert "at a time in [1.0, 3.0] s" in report
+    from uuvfmu.campaign.analysis import drivers
+    assert "allocation" not in {d.name for d in drivers(t, header[4:], "ftdsmc")}
+
+
+def test_a_campaign_with_tau_applied_runs_through_the_worker(tmp_path):
+    # The thrusters' tau into the controller's tau_applied (the default with the thruster FMU):
+    # the worker takes the request, and the runs differ from the same campaign without it only
+    # through the controller's input.
+    base = Config(samples=2, t_end=4.0, chunk=4, curve=cfg.Curve(samples=0), disturbance_curve=NO_DC,
+                  optional=cfg.OptionalAxes(failed_thruster=(3,)))
+    s, on = _campaign(tmp_path / "on", base, workers=1)
+    assert s.complete
+    a = _table(on)
+    assert all(r["outcome"] in ("ok", "discarded") for r in a), [r["message"] for r in a]
+    assert "tau_applied" in (on / "report.md").read_text()
+    _, off = _campaign(tmp_path / "off", base.with_(optional={"failed_thruster": [3], "tau_applied": False}),
+                       workers=1)
+    b = _table(off)
+    assert [(r["sample_id"], r["controller"]) for r in a] == [(r["sample_id"], r["controller"]) for r in b]

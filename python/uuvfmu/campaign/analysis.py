@@ -5,16 +5,20 @@
                            axis, worst_late_rms, success (sorted by sample id, controller)
   worst_cases.csv          per controller the 10 worst main-stage runs (discarded and failed
                            first, then by worst_late_rms), with their parameters
-  robustness.csv           per controller and size: runs, successes, P(success), its 95 %
-                           Clopper-Pearson interval
+  robustness.csv           per controller and size of the robustness curve: runs, successes,
+                           P(success), its 95 % Clopper-Pearson interval, then the runs that
+                           reached t_end and the QUANTILES of their worst-axis late RMS
+  disturbance_curve.csv    the same per controller and scale of the disturbance curve
   failed_thrusters.csv     (with the failed-thruster axis) per controller and failed thruster
                            (0 = none) over the main stage: runs, outcomes, P(success), interval
-  ecdf.png, drivers.png, robustness.png, report.md
+  allocation.csv           (with the allocation axis) the same per allocation method
+  ecdf.png, drivers.png, robustness.png, disturbance_curve.png, report.md; next to each figure
+  a CSV of the numbers it plots (ecdf.csv, drivers.csv; the curves' CSVs above)
 """
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType
@@ -23,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from .. import AXES
-from .config import Config
+from .config import ALLOCATIONS, Config
 from .execute import THRUSTER_METRICS, Record, flat
 from .samples import CATEGORICAL, Sample, run_id
 
@@ -97,18 +101,87 @@ def proportion(table: Sequence[Row], controller: str, stage: str, size: float) -
     return Proportion(controller, size, len(sel), k, lo, hi)
 
 
-def robustness(config: Config, table: Sequence[Row]) -> list[Proportion]:
-    """The robustness curve's points, per controller and size (none when `curve.samples` = 0)."""
-    if not config.curve.samples:
+# The quantiles of the worst-axis late RMS a curve draws as bands (10-90 %, 25-75 %, median).
+QUANTILES = (0.1, 0.25, 0.5, 0.75, 0.9)
+
+
+@dataclass(frozen=True)
+class CurveSpec:
+    """One of the campaign's curves: the runs of `stage`, grouped by their value of `column`
+    (a perturbation size, or the disturbance scale) at `values`, `samples` vehicles each."""
+    stage: str
+    column: str
+    values: tuple[float, ...]
+    samples: int
+    name: str         # the stem of its CSV and figure
+
+    @property
+    def percent(self) -> bool:
+        """Its values are shown as percentages (the perturbation sizes)."""
+        return self.column == "size"
+
+    def label(self, x: float) -> str:
+        return f"{x:.0%}" if self.percent else f"{x:g}"
+
+
+def size_curve(config: Config) -> CurveSpec:
+    """The robustness curve: the perturbation sizes of `curve`."""
+    return CurveSpec("curve", "size", config.curve.sizes, config.curve.samples, "robustness")
+
+
+def disturbance_spec(config: Config) -> CurveSpec:
+    """The disturbance curve: the disturbance scales of `disturbance_curve`."""
+    dc = config.disturbance_curve
+    return CurveSpec("disturbance", "disturbance_scale", dc.scales, dc.samples, "disturbance_curve")
+
+
+@dataclass(frozen=True)
+class CurvePoint(SuccessShare):
+    """A curve's point: one controller at one value `x` of the curve."""
+    controller: str
+    x: float
+    runs: int
+    successes: int
+    low: float
+    high: float
+    reached: int                  # runs that reached t_end (outcome ok), successful or not
+    quantiles: tuple[float, ...]  # of their worst-axis late RMS at QUANTILES (NaN: none reached)
+
+
+def curve_points(config: Config, spec: CurveSpec, table: Sequence[Row]) -> list[CurvePoint]:
+    """The curve's points, per controller and value (none when its `samples` = 0): P(success)
+    over all its runs, the quantiles over those that reached t_end."""
+    if not spec.samples:
         return []
-    return [proportion(table, c, "curve", s) for c in config.controllers for s in config.curve.sizes]
+    out = []
+    for c in config.controllers:
+        for x in spec.values:
+            sel = [r for r in table if r["controller"] == c and r["stage"] == spec.stage and r[spec.column] == x]
+            k = sum(r["success"] for r in sel)
+            lo, hi = clopper_pearson(k, len(sel))
+            y = [r["worst_late_rms"] for r in sel if r["outcome"] == "ok"]
+            q = tuple(float(v) for v in np.quantile(y, QUANTILES)) if y else (math.nan,) * len(QUANTILES)
+            out.append(CurvePoint(c, x, len(sel), k, lo, hi, len(y), q))
+    return out
 
 
-def breaking_point(curve: Sequence[Proportion], controller: str, level: float = 0.95) -> float | None:
-    """The smallest size whose estimated success probability is below `level` (None: none)."""
-    for pr in sorted((p for p in curve if p.controller == controller), key=lambda p: p.size):
+def robustness(config: Config, table: Sequence[Row]) -> list[CurvePoint]:
+    """The robustness curve's points, per controller and size (none when `curve.samples` = 0)."""
+    return curve_points(config, size_curve(config), table)
+
+
+def disturbance(config: Config, table: Sequence[Row]) -> list[CurvePoint]:
+    """The disturbance curve's points, per controller and scale (none when
+    `disturbance_curve.samples` = 0)."""
+    return curve_points(config, disturbance_spec(config), table)
+
+
+def breaking_point(curve: Sequence[CurvePoint], controller: str, level: float = 0.95) -> float | None:
+    """The curve's smallest value whose estimated success probability is below `level` (None:
+    none)."""
+    for pr in sorted((p for p in curve if p.controller == controller), key=lambda p: p.x):
         if pr.p < level:
-            return pr.size
+            return pr.x
     return None
 
 
@@ -176,9 +249,10 @@ def drivers(table: Sequence[Row], params: Sequence[str], controller: str) -> lis
 
 
 @dataclass(frozen=True)
-class FailedThruster(SuccessShare):
+class Category(SuccessShare):
+    """The main-stage runs of one controller in one category of a categorical axis."""
     controller: str
-    thruster: int         # 0 = none failed
+    value: int            # the failed thruster (0 = none), the allocation method
     runs: int
     ok: int
     discarded: int
@@ -188,23 +262,32 @@ class FailedThruster(SuccessShare):
     high: float
 
 
-def by_failed_thruster(config: Config, table: Sequence[Row]) -> list[FailedThruster]:
+def _by_category(config: Config, table: Sequence[Row], column: str, cats: Sequence[int]) -> list[Category]:
+    out = []
+    for c in config.controllers:
+        for k in cats:
+            sel = [r for r in table if r["controller"] == c and r["stage"] == "main" and int(r[column]) == k]
+            n = {o: sum(r["outcome"] == o for r in sel) for o in ("ok", "discarded", "failed")}
+            succ = sum(r["success"] for r in sel)
+            lo, hi = clopper_pearson(succ, len(sel))
+            out.append(Category(c, k, len(sel), n["ok"], n["discarded"], n["failed"], succ, lo, hi))
+    return out
+
+
+def by_failed_thruster(config: Config, table: Sequence[Row]) -> list[Category]:
     """Per controller and failed thruster (0 = none; the sampled categories only), over the
     main stage: the outcomes and P(success) with its 95 % Clopper-Pearson interval."""
     if not config.optional.failed_thruster:
         return []
-    out = []
     cats = sorted({0, *config.optional.failed_thruster} if config.optional.failure_probability < 1
                   else set(config.optional.failed_thruster))
-    for c in config.controllers:
-        for k in cats:
-            sel = [r for r in table if r["controller"] == c and r["stage"] == "main"
-                   and int(r["thruster_failed"]) == k]
-            n = {o: sum(r["outcome"] == o for r in sel) for o in ("ok", "discarded", "failed")}
-            succ = sum(r["success"] for r in sel)
-            lo, hi = clopper_pearson(succ, len(sel))
-            out.append(FailedThruster(c, k, len(sel), n["ok"], n["discarded"], n["failed"], succ, lo, hi))
-    return out
+    return _by_category(config, table, "thruster_failed", cats)
+
+
+def by_allocation(config: Config, table: Sequence[Row]) -> list[Category]:
+    """Per controller and allocation method (the sampled candidates), over the main stage: the
+    outcomes and P(success) with its 95 % Clopper-Pearson interval."""
+    return _by_category(config, table, "allocation", sorted(config.optional.allocation))
 
 
 def worst_cases(table: Sequence[Row], controller: str, n: int = 10) -> list[Row]:
@@ -226,17 +309,23 @@ def _plt() -> ModuleType:
 COLORS = {"ftdsmc": "tab:blue", "pd": "tab:orange"}
 
 
+def ecdf(table: Sequence[Row], controller: str) -> tuple[np.ndarray, np.ndarray, int]:
+    """The ECDF of the main stage's worst-axis late RMS: the values of the runs that ended OK,
+    sorted, the fraction of all the controller's runs at or below each, and that number of runs
+    (a run that did not end OK is in it, never at or below a value)."""
+    sel = [r for r in table if r["controller"] == controller and r["stage"] == "main"]
+    y = np.sort([r["worst_late_rms"] for r in sel if r["outcome"] == "ok"])
+    return y, np.arange(1, len(y) + 1) / max(1, len(sel)), len(sel)
+
+
 def fig_ecdf(path: Path, config: Config, table: Sequence[Row]) -> None:
     plt = _plt()
     fig, ax = plt.subplots(figsize=(7, 4.2))
     for c in config.controllers:
-        sel = [r for r in table if r["controller"] == c and r["stage"] == "main"]
-        y = np.sort([r["worst_late_rms"] if r["outcome"] == "ok" else math.inf for r in sel])
-        if len(y) == 0:
+        finite, frac, n = ecdf(table, c)
+        if n == 0:
             continue
-        finite = y[np.isfinite(y)]
-        frac = np.arange(1, len(finite) + 1) / len(y)
-        ax.step(finite, frac, where="post", color=COLORS.get(c), label=f"{c.upper()} ({len(y)} runs)")
+        ax.step(finite, frac, where="post", color=COLORS.get(c), label=f"{c.upper()} ({n} runs)")
     ax.axvline(config.bound, color="k", ls="--", lw=1, label=f"bound {config.bound:g}")
     ax.set_xscale("log")
     ax.set_xlabel("worst-axis late RMS of e (t >= t_end / 2)")
@@ -268,25 +357,51 @@ def fig_drivers(path: Path, config: Config, table: Sequence[Row], params: Sequen
     plt.close(fig)
 
 
-def fig_robustness(path: Path, config: Config, curve: Sequence[Proportion]) -> None:
+def fig_curve(path: Path, config: Config, spec: CurveSpec, curve: Sequence[CurvePoint]) -> None:
+    """A curve in two panels over its values: P(success) with its 95 % Clopper-Pearson interval
+    (left), and the median, 25-75 % and 10-90 % bands of the worst-axis late RMS of the runs
+    that reached t_end, on a log scale, with the bound (right)."""
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(7, 4.2))
+    fig, (ax_p, ax_e) = plt.subplots(1, 2, figsize=(12.5, 4.6))
+    scale = 100.0 if spec.percent else 1.0
+    drawn = False
     for c in config.controllers:
-        pts = sorted((p for p in curve if p.controller == c), key=lambda p: p.size)
+        pts = sorted((p for p in curve if p.controller == c), key=lambda p: p.x)
         if not pts:
             continue
-        x = np.array([100 * p.size for p in pts])
-        y = np.array([p.p for p in pts])
-        lo = np.array([p.low for p in pts])
-        hi = np.array([p.high for p in pts])
-        ax.plot(x, y, "o-", color=COLORS.get(c), label=f"{c.upper()}")
-        ax.fill_between(x, lo, hi, color=COLORS.get(c), alpha=0.2)
-    ax.set_xlabel("perturbation size p of every vehicle parameter [%]")
-    ax.set_ylabel(f"P(late RMS < {config.bound:g} on every axis)")
-    ax.set_ylim(-0.02, 1.02)
-    ax.set_title(f"Robustness curve ({config.curve.samples} vehicles per size, 95 % Clopper-Pearson)")
-    ax.grid(True, alpha=0.3)
-    ax.legend()
+        col = COLORS.get(c)
+        x = np.array([scale * p.x for p in pts])
+        ax_p.plot(x, [p.p for p in pts], "o-", color=col, label=c.upper())
+        ax_p.fill_between(x, [p.low for p in pts], [p.high for p in pts], color=col, alpha=0.2)
+        q = np.array([p.quantiles for p in pts])
+        ax_e.fill_between(x, q[:, 0], q[:, 4], color=col, alpha=0.15, lw=0, label=f"{c.upper()} 10-90 %")
+        ax_e.fill_between(x, q[:, 1], q[:, 3], color=col, alpha=0.35, lw=0, label=f"{c.upper()} 25-75 %")
+        ax_e.plot(x, q[:, 2], "o-", color=col, label=f"{c.upper()} median")
+        drawn = drawn or bool(np.isfinite(q).any())
+    ax_e.axhline(config.bound, color="k", ls="--", lw=1, label=f"bound {config.bound:g}")
+    if drawn:
+        ax_e.set_yscale("log")
+    if spec.percent:
+        xlabel = "perturbation size p of every vehicle parameter [%]"
+        title = f"Robustness curve: {spec.samples} vehicles per size"
+    else:
+        xlabel = "disturbance scale (1 = the paper's eq. 29)"
+        title = (f"Disturbance curve: {spec.samples} vehicles (size {config.perturbation.size:.0%}) "
+                 f"per disturbance scale")
+        if min(spec.values) <= 1.0 <= max(spec.values):
+            for ax in (ax_p, ax_e):
+                ax.axvline(1.0, color="0.5", ls=":", lw=1)
+    ax_p.set_ylabel(f"P(late RMS < {config.bound:g} on every axis)")
+    ax_p.set_ylim(-0.02, 1.02)
+    ax_p.set_title("P(success), 95 % Clopper-Pearson interval", fontsize=10)
+    ax_e.set_ylabel("worst-axis late RMS of e")
+    ax_e.set_title("worst-axis late RMS of the runs that reached t_end", fontsize=10)
+    for ax in (ax_p, ax_e):
+        ax.set_xlabel(xlabel)
+        ax.grid(True, which="both", alpha=0.3)
+    ax_p.legend()
+    ax_e.legend(fontsize=7, ncol=2)
+    fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
@@ -310,19 +425,25 @@ def _cell(x: float) -> str:
     return "" if math.isnan(x) else f"{x:.6f}"
 
 
-def _breaking_point_text(config: Config, curve: Sequence[Proportion], controller: str) -> str:
+def _cell_x(x: float) -> str:
+    """A CSV cell of a measured value (a late RMS): every digit, or empty where there is none."""
+    return "" if math.isnan(x) else repr(x)
+
+
+def _breaking_point_text(spec: CurveSpec, curve: Sequence[CurvePoint], controller: str) -> str:
     if not any(p.controller == controller for p in curve):
         return "-"
     bp = breaking_point(curve, controller)
-    return f"none up to {max(config.curve.sizes):.0%}" if bp is None else f"{bp:.0%}"
+    return f"none up to {spec.label(max(spec.values))}" if bp is None else spec.label(bp)
 
 
-def headline(config: Config, table: Sequence[Row], curve: Sequence[Proportion]) -> str:
+def headline(config: Config, table: Sequence[Row], curve: Sequence[CurvePoint],
+             disturbance_curve: Sequence[CurvePoint] = ()) -> str:
     """The headline table (Markdown): per controller, the main stage's outcomes and success
-    probability, the median and worst late RMS, the breaking point."""
+    probability, the median and worst late RMS, the breaking points of the two curves."""
     lines = ["| controller | runs | ok | discarded | failed | P(success) [95 % CI] | median worst-axis late RMS | "
-             "max worst-axis late RMS | breaking point |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "max worst-axis late RMS | breaking point | breaking disturbance scale |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for c in config.controllers:
         sel = [r for r in table if r["controller"] == c and r["stage"] == "main"]
         ok = [r["worst_late_rms"] for r in sel if r["outcome"] == "ok"]
@@ -331,7 +452,8 @@ def headline(config: Config, table: Sequence[Row], curve: Sequence[Proportion]) 
             f"| {c.upper()} | {len(sel)} | {n['ok']} | {n['discarded']} | {n['failed']} | "
             f"{_fmt_p(proportion(table, c, 'main', config.perturbation.size))} | "
             f"{_fmt_e(float(np.median(ok)) if ok else math.nan)} | {_fmt_e(max(ok) if ok else math.nan)} | "
-            f"{_breaking_point_text(config, curve, c)} |")
+            f"{_breaking_point_text(size_curve(config), curve, c)} | "
+            f"{_breaking_point_text(disturbance_spec(config), disturbance_curve, c)} |")
     return "\n".join(lines)
 
 
@@ -359,26 +481,48 @@ def _optional_text(config: Config) -> str:
                      f"gets the plant's measured outputs; the metrics are of the true error)")
     if o.failed_thruster:
         parts.append(f"the thruster FMU with one of thrusters {list(o.failed_thruster)} failed on "
-                     f"{o.failure_probability:.0%} of the samples")
-    elif o.thrusters:
+                     f"{o.failure_probability:.0%} of the samples"
+                     + (f", at a time in {list(o.failure_time)} s" if o.failure_time else ""))
+    elif o.uses_thrusters:
         parts.append("the thruster FMU between the controller and the plant")
+    if o.allocation:
+        parts.append("the allocation one of " + ", ".join(f"{k} ({ALLOCATIONS[k]})" for k in o.allocation))
+    if o.uses_thrusters and o.tau_applied:
+        parts.append("the thrusters' tau wired to the controller's tau_applied")
     return ("Optional axes: " + "; ".join(parts) + ".") if parts else ""
 
 
-def failed_thruster_table(rows: Sequence[FailedThruster]) -> list[str]:
-    lines = ["| controller | failed thruster | runs | ok | discarded | failed | P(success) [95 % CI] |",
+def category_table(column: str, rows: Sequence[Category], names: Mapping[int, str]) -> list[str]:
+    """A breakdown by category (Markdown): `names` labels the values (the value itself
+    otherwise)."""
+    lines = [f"| controller | {column} | runs | ok | discarded | failed | P(success) [95 % CI] |",
              "|---|---|---|---|---|---|---|"]
     for f in rows:
-        p = _fmt_p(f)
-        lines.append(f"| {f.controller.upper()} | {f.thruster or 'none'} | {f.runs} | {f.ok} | {f.discarded} | "
-                     f"{f.failed} | {p} |")
+        lines.append(f"| {f.controller.upper()} | {names.get(f.value, f.value)} | {f.runs} | {f.ok} | "
+                     f"{f.discarded} | {f.failed} | {_fmt_p(f)} |")
     return lines
 
 
-def report(config: Config, table: Sequence[Row], params: Sequence[str], curve: Sequence[Proportion],
-           execution: dict[str, Any]) -> str:
+def failed_thruster_table(rows: Sequence[Category]) -> list[str]:
+    return category_table("failed thruster", rows, {0: "none"})
+
+
+def _curve_table(spec: CurveSpec, curve: Sequence[CurvePoint]) -> list[str]:
+    head = "size" if spec.percent else "disturbance scale"
+    lines = [f"| controller | {head} | P(success) [95 % CI] | reached t_end | "
+             f"median worst-axis late RMS [10 %, 90 %] |", "|---|---|---|---|---|"]
+    for p in curve:
+        q = dict(zip(QUANTILES, p.quantiles))
+        band = "-" if not p.reached else f"{_fmt_e(q[0.5])} [{_fmt_e(q[0.1])}, {_fmt_e(q[0.9])}]"
+        lines.append(f"| {p.controller.upper()} | {spec.label(p.x)} | {_fmt_p(p)} | {p.reached}/{p.runs} | {band} |")
+    return lines
+
+
+def report(config: Config, table: Sequence[Row], params: Sequence[str], curve: Sequence[CurvePoint],
+           execution: dict[str, Any], disturbance_curve: Sequence[CurvePoint] = ()) -> str:
     n_main = sum(r["stage"] == "main" for r in table) // max(1, len(config.controllers))
     optional = _optional_text(config)
+    dc = config.disturbance_curve
     md = [f"# Robustness campaign: {', '.join(c.upper() for c in config.controllers)}", "",
           f"{n_main} perturbed vehicles (every vehicle parameter within +-{config.perturbation.size:.0%} of "
           f"the controller's nominal BlueROV2 Heavy model; disturbance scale in "
@@ -388,21 +532,33 @@ def report(config: Config, table: Sequence[Row], params: Sequence[str], curve: S
           f"+-{config.perturbation.attitude} rad), {config.t_end:g} s at h = {config.h:g} s, seed {config.seed}. "
           f"Success: late RMS of e (t >= t_end / 2) below {config.bound:g} on every axis.", "",
           *([optional, ""] if optional else []),
-          "## Headline", "", headline(config, table, curve), "",
+          "## Headline", "", headline(config, table, curve, disturbance_curve), "",
           "The breaking point is the smallest perturbation size of the robustness curve whose "
-          "estimated success probability is below 95 %.", "",
+          "estimated success probability is below 95 %; the breaking disturbance scale, the smallest "
+          "scale of the disturbance curve whose estimated success probability is below 95 %.", "",
           *(["![ECDF](ecdf.png)", ""] if n_main else []),
           "## Robustness curve", ""]
+    quantiles = ("The late RMS columns are over the runs that reached t_end (ended OK), successful or not; "
+                 "P(success) is over all the runs (one that did not reach t_end is not a success).")
     if curve:
-        md += ["| controller | size | P(success) [95 % CI] |", "|---|---|---|",
-               *(f"| {p.controller.upper()} | {p.size:.0%} | {_fmt_p(p)} |" for p in curve),
-               "", "![robustness](robustness.png)", ""]
+        md += [*_curve_table(size_curve(config), curve), "", quantiles, "", "![robustness](robustness.png)", ""]
     else:
         md += ["Not run (`curve.samples = 0`).", ""]
+    md += ["## Disturbance curve", ""]
+    if disturbance_curve:
+        md += [f"{dc.samples} vehicles at size {config.perturbation.size:.0%}, each at every disturbance scale "
+               f"(the plant's `disturbance_scale` in place of the sampled one; 1 = the paper's eq. 29).", "",
+               *_curve_table(disturbance_spec(config), disturbance_curve), "", quantiles, "",
+               *(f"- {c.upper()}: breaking disturbance scale "
+                 f"{_breaking_point_text(disturbance_spec(config), disturbance_curve, c)}"
+                 for c in config.controllers),
+               "", "![disturbance curve](disturbance_curve.png)", ""]
+    else:
+        md += ["Not run (`disturbance_curve.samples = 0`).", ""]
     md += ["## What drives the worst cases", "",
            "Per sampled parameter (and the net weight W - B; with a current, its north and east components "
-           "current[1], current[2]; not the failed thruster, a category): the share of the variance of "
-           "log10(worst-axis late RMS) it explains alone (first-order Sobol index, given-data "
+           "current[1], current[2]; not the failed thruster nor the allocation, categories): the share of the "
+           "variance of log10(worst-axis late RMS) it explains alone (first-order Sobol index, given-data "
            "estimator over the main stage; runs that did not end OK count as 10x the worst), and "
            "the Spearman rank correlation (its sign: > 0, larger values track worse).", ""]
     for c in config.controllers:
@@ -415,6 +571,12 @@ def report(config: Config, table: Sequence[Row], params: Sequence[str], curve: S
         md += ["## Failed thrusters", "",
                "The failed thruster is a category, not a quantity: not among the drivers above. Per "
                "thruster (none: no failure), over the main stage:", "", *failed_thruster_table(failed), ""]
+    allocation = by_allocation(config, table)
+    if allocation:
+        md += ["## Allocation", "",
+               "The thruster FMU's allocation method is a category: not among the drivers above. Per "
+               "method, over the main stage:", "",
+               *category_table("allocation", allocation, {k: f"{k} ({v})" for k, v in ALLOCATIONS.items()}), ""]
     md += ["## Worst cases", "",
            "Rerun one with `uuvfmu rerun <this folder> <sample_id>` (trajectory CSV and figures).", ""]
     for c in config.controllers:
@@ -430,6 +592,33 @@ def report(config: Config, table: Sequence[Row], params: Sequence[str], curve: S
     return "\n".join(md) + "\n"
 
 
+def write_curve(out: Path, config: Config, spec: CurveSpec, curve: Sequence[CurvePoint]) -> None:
+    """<spec.name>.csv: per controller and value, P(success) and its interval, the runs that
+    reached t_end and the QUANTILES of their worst-axis late RMS (the header alone without the
+    curve); <spec.name>.png, the figure of those numbers, with the curve."""
+    import csv
+    with open(out / f"{spec.name}.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["controller", spec.column, "runs", "successes", "p_success", "ci_low", "ci_high", "reached",
+                    *(f"q{round(100 * q)}" for q in QUANTILES)])
+        for p in curve:
+            w.writerow([p.controller, p.x, p.runs, p.successes, _cell(p.p), _cell(p.low), _cell(p.high), p.reached,
+                        *(_cell_x(x) for x in p.quantiles)])
+    if curve:
+        fig_curve(out / f"{spec.name}.png", config, spec, curve)
+
+
+def _write_categories(path: Path, column: str, cats: Sequence[Category]) -> None:
+    import csv
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["controller", column, "runs", "ok", "discarded", "failed", "successes",
+                    "p_success", "ci_low", "ci_high"])
+        for ft in cats:
+            w.writerow([ft.controller, ft.value, ft.runs, ft.ok, ft.discarded, ft.failed, ft.successes,
+                        _cell(ft.p), _cell(ft.low), _cell(ft.high)])
+
+
 def write_outputs(out: Path, config: Config, samples: Sequence[Sample], records: dict[str, Record],
                   execution: dict[str, Any]) -> list[Row]:
     import csv
@@ -437,20 +626,15 @@ def write_outputs(out: Path, config: Config, samples: Sequence[Sample], records:
     write_tables(out, table)
     params = parameter_names(samples)
     curve = robustness(config, table)
-    with open(out / "robustness.csv", "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["controller", "size", "runs", "successes", "p_success", "ci_low", "ci_high"])
-        for p in curve:
-            w.writerow([p.controller, p.size, p.runs, p.successes, _cell(p.p), _cell(p.low), _cell(p.high)])
+    write_curve(out, config, size_curve(config), curve)
+    dist = disturbance(config, table)
+    write_curve(out, config, disturbance_spec(config), dist)
     failed = by_failed_thruster(config, table)
     if failed:
-        with open(out / "failed_thrusters.csv", "w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(["controller", "thruster_failed", "runs", "ok", "discarded", "failed", "successes",
-                        "p_success", "ci_low", "ci_high"])
-            for ft in failed:
-                w.writerow([ft.controller, ft.thruster, ft.runs, ft.ok, ft.discarded, ft.failed, ft.successes,
-                            _cell(ft.p), _cell(ft.low), _cell(ft.high)])
+        _write_categories(out / "failed_thrusters.csv", "thruster_failed", failed)
+    allocation = by_allocation(config, table)
+    if allocation:
+        _write_categories(out / "allocation.csv", "allocation", allocation)
     with open(out / "worst_cases.csv", "w", newline="") as f:
         keys = ["controller", "sample_id", "outcome", "worst_late_rms", "message", *params,
                 *(THRUSTER_METRICS if config.optional.uses_thrusters else ())]
@@ -461,8 +645,18 @@ def write_outputs(out: Path, config: Config, samples: Sequence[Sample], records:
                 w.writerow(["" if isinstance(r[k], float) and math.isnan(r[k]) else r[k] for k in keys])
     if any(r["stage"] == "main" for r in table):   # the report links these two only then
         fig_ecdf(out / "ecdf.png", config, table)
+        with open(out / "ecdf.csv", "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["controller", "worst_late_rms", "fraction"])
+            for c in config.controllers:
+                y, frac, _ = ecdf(table, c)
+                w.writerows([c, repr(float(a)), repr(float(b))] for a, b in zip(y, frac))
         fig_drivers(out / "drivers.png", config, table, params)
-    if curve:
-        fig_robustness(out / "robustness.png", config, curve)
-    (out / "report.md").write_text(report(config, table, params, curve, execution))
+        with open(out / "drivers.csv", "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["controller", "rank", "parameter", "sobol", "spearman"])
+            for c in config.controllers:
+                w.writerows([c, i + 1, d.name, repr(d.sobol), repr(d.spearman)]
+                            for i, d in enumerate(drivers(table, params, c)))
+    (out / "report.md").write_text(report(config, table, params, curve, execution, dist))
     return table

@@ -20,6 +20,8 @@ MASTERS = ("rust", "fmpy")
 COMPONENTS = ("plant", "controller", "thrusters")   # the [fixed.*] tables
 # The thruster FMU's `thruster_failed` range (the BlueROV2 Heavy has 8; 0 = none).
 MAX_THRUSTERS = 8
+# The thruster FMU's `allocation`: its value -> the method's name.
+ALLOCATIONS = {1: "direct", 2: "prioritized"}
 # The plant parameters a campaign may perturb (relative to the controller's nominal model,
 # the BlueROV2 Heavy data that both FMUs start from). Vectors are perturbed element by element.
 VEHICLE = ("m", "Iy", "Iz", "added_mass", "d_lin", "d_quad", "W", "B", "zb")
@@ -97,12 +99,21 @@ class OptionalAxes:
     # failure_probability, each equally likely; implies thrusters
     failed_thruster: tuple[int, ...] = ()
     failure_probability: float = 1.0
+    # [low, high] the time [s] a failed thruster fails (the thruster FMU's `failure_time`);
+    # needs failed_thruster, and has no effect on a sample without a failure
+    failure_time: tuple[float, ...] = ()
+    # candidate allocation methods (the thruster FMU's `allocation`, ALLOCATIONS), one per
+    # sample, each equally likely; implies thrusters
+    allocation: tuple[int, ...] = ()
+    # with the thruster FMU: the worker wires the thrusters' allocated tau into the
+    # controller's `tau_applied` input
+    tau_applied: bool = True
     current: Current = field(default_factory=Current)
     noise: Noise = field(default_factory=Noise)
 
     @property
     def uses_thrusters(self) -> bool:
-        return self.thrusters or bool(self.failed_thruster)
+        return self.thrusters or bool(self.failed_thruster) or bool(self.allocation)
 
 
 @dataclass(frozen=True)
@@ -110,6 +121,15 @@ class Curve:
     """The robustness curve: `samples` vehicles, the same ones at every size."""
     sizes: tuple[float, ...] = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8)
     samples: int = 200
+
+
+@dataclass(frozen=True)
+class DisturbanceCurve:
+    """The disturbance curve: `samples` vehicles at the perturbation size `perturbation.size`,
+    the same ones at every scale of `scales` (the plant's `disturbance_scale`, which multiplies
+    eq. 29: 1 = the paper's disturbance), in place of the sampled scale."""
+    scales: tuple[float, ...] = (0.5, 1.0, 1.25, 1.5, 1.6, 1.7, 1.8, 2.0, 2.5, 3.0)
+    samples: int = 50
 
 
 @dataclass(frozen=True)
@@ -127,6 +147,7 @@ class Config:
     perturbation: Perturbation = field(default_factory=Perturbation)
     optional: OptionalAxes = field(default_factory=OptionalAxes)
     curve: Curve = field(default_factory=Curve)
+    disturbance_curve: DisturbanceCurve = field(default_factory=DisturbanceCurve)
     # parameter values every run gets, by FMU variable name: {"plant": {"zb": 0.05}, ...};
     # "thrusters" applies with the thruster FMU in the loop
     fixed: Mapping[str, Mapping[str, float | int | bool]] = field(
@@ -199,6 +220,8 @@ def from_dict(d: Mapping[str, Any]) -> Config:
     _known("optional.", o, OptionalAxes)
     c = _section("curve", d.get("curve", {}))
     _known("curve.", c, Curve)
+    dc = _section("disturbance_curve", d.get("disturbance_curve", {}))
+    _known("disturbance_curve.", dc, DisturbanceCurve)
     fx = _section("fixed", d.get("fixed", {}))
     for k, v in fx.items():
         if k not in COMPONENTS:
@@ -269,12 +292,33 @@ def from_dict(d: Mapping[str, Any]) -> Config:
     layout = fx.get("thrusters", {}).get("layout", 1)
     if layout == 2 and any(x > 5 for x in failed):
         raise _err("optional.failed_thruster", f"fixed.thrusters.layout = 2 has thrusters 1..5, got {failed!r}")
+    failure_time = _optional_range("optional.failure_time", o.get("failure_time", list(bo.failure_time)),
+                                   0.0, t_end)
+    if failure_time and not failed:
+        raise _err("optional.failure_time", "needs optional.failed_thruster: it is the time the sample's failed "
+                                            "thruster fails")
+    allocation = o.get("allocation", list(bo.allocation))
+    if (not isinstance(allocation, list)
+            or any(isinstance(x, bool) or not isinstance(x, int) or x not in ALLOCATIONS for x in allocation)
+            or len(set(allocation)) != len(allocation)):
+        raise _err("optional.allocation", "must be a list of distinct allocations "
+                                          f"({', '.join(f'{k} = {v}' for k, v in ALLOCATIONS.items())}), "
+                                          f"got {allocation!r}")
+    for key, on in (("failure_time", bool(failure_time)), ("allocation", bool(allocation))):
+        if on and key in fx.get("thrusters", {}):
+            raise _err(f"optional.{key}", f"sampled, and fixed.thrusters.{key} would override it on every run "
+                                          f"(keep one of them)")
+    tau_applied = o.get("tau_applied", bo.tau_applied)
+    if not isinstance(tau_applied, bool):
+        raise _err("optional.tau_applied", f"must be true or false, got {tau_applied!r}")
     current = _current(_section("optional.current", o.get("current", {})), bo.current)
     noise = _noise(_section("optional.noise", o.get("noise", {})), bo.noise)
     optional = OptionalAxes(h=tuple(float(x) for x in hs), saturation=saturation,
                             tau_max_base=tuple(float(x) for x in base_tau), delay=delay,
                             thrusters=thrusters, failed_thruster=tuple(failed),
-                            failure_probability=p_fail, current=current, noise=noise)
+                            failure_probability=p_fail, failure_time=failure_time,
+                            allocation=tuple(allocation), tau_applied=tau_applied,
+                            current=current, noise=noise)
 
     bc = base.curve
     sizes = c.get("sizes", list(bc.sizes))
@@ -283,6 +327,19 @@ def from_dict(d: Mapping[str, Any]) -> Config:
                                   f"got {sizes!r}")
     curve = Curve(sizes=tuple(float(x) for x in sizes),
                   samples=_int("curve.samples", c.get("samples", bc.samples), 0))
+    bd = base.disturbance_curve
+    scales = dc.get("scales", list(bd.scales))
+    if (not isinstance(scales, list) or not scales
+            or any(_number("disturbance_curve.scales", x) < 0 for x in scales) or len(set(scales)) != len(scales)):
+        raise _err("disturbance_curve.scales", "must be a non-empty list of distinct scales >= 0 (1 = the paper's "
+                                               "disturbance; no curve: disturbance_curve.samples = 0), "
+                                               f"got {scales!r}")
+    disturbance_curve = DisturbanceCurve(
+        scales=tuple(float(x) for x in scales),
+        samples=_int("disturbance_curve.samples", dc.get("samples", bd.samples), 0))
+    if disturbance_curve.samples and "disturbance_scale" in fx.get("plant", {}):
+        raise _err("disturbance_curve", "fixed.plant.disturbance_scale would override the curve's scales on every "
+                                        "run (no curve: disturbance_curve.samples = 0)")
 
     controllers = d.get("controllers", list(base.controllers))
     if (not isinstance(controllers, list) or not controllers
@@ -296,15 +353,18 @@ def from_dict(d: Mapping[str, Any]) -> Config:
     if bound <= 0:
         raise _err("bound", f"must be > 0, got {bound}")
     if fx.get("thrusters") and not optional.uses_thrusters:
-        raise _err("fixed.thrusters", "set without the thruster FMU in the loop (optional.thrusters = true or "
-                                      "optional.failed_thruster)")
+        raise _err("fixed.thrusters", "set without the thruster FMU in the loop (optional.thrusters = true, "
+                                      "optional.failed_thruster or optional.allocation)")
+    if master == "fmpy" and optional.uses_thrusters and optional.tau_applied:
+        raise _err("optional.tau_applied", "the fmpy master does not wire the thrusters' tau into the controller's "
+                                           "tau_applied: set optional.tau_applied = false, or master = \"rust\"")
     return Config(
         seed=_int("seed", d.get("seed", base.seed), 0),
         samples=_int("samples", d.get("samples", base.samples), 0),
         controllers=tuple(controllers),
         t_end=t_end, h=h, bound=bound, master=master,
         chunk=_int("chunk", d.get("chunk", base.chunk), 1),
-        perturbation=perturbation, optional=optional, curve=curve,
+        perturbation=perturbation, optional=optional, curve=curve, disturbance_curve=disturbance_curve,
         fixed={k: dict(fx.get(k, {})) for k in COMPONENTS},
     )
 
@@ -383,7 +443,7 @@ def to_toml(c: Config) -> str:
     d = to_dict(c)
     top = [f"{k} = {_value(v)}" for k, v in d.items() if not isinstance(v, dict)]
     out = "\n".join(top) + "\n"
-    for sec in ("perturbation", "optional", "curve"):
+    for sec in ("perturbation", "optional", "curve", "disturbance_curve"):
         out += _table(sec, d[sec])
     for comp in COMPONENTS:
         out += f"\n[fixed.{comp}]\n" + "".join(f'"{k}" = {_value(v)}\n' for k, v in d["fixed"].get(comp, {}).items())

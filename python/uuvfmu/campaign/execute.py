@@ -16,7 +16,9 @@ Each worker process keeps one master for its life:
     each way; it exits when its Dask worker does (its stdin closes);
   * "fmpy": fmpy FMU2Slave instances driven by uuvfmu.master's loop.
 With the thruster FMU (a request with `thrusters`) it travels in the payload too
-(thrusters.fmu), and both masters put it between the controller and the plant.
+(thrusters.fmu), and both masters put it between the controller and the plant; only the rust
+master wires the thrusters' tau into the controller's `tau_applied` (a request with
+`tau_applied`: the fmpy master fails such a run).
 Both start every run from fmi2Reset of the kept instances (fresh ones after a run that did not
 end OK). A run's record depends on its request only: the tables do not depend on the number of
 workers, the chunking or the order of completion.
@@ -229,6 +231,11 @@ class _FmpyMaster:
 
         from ..master import PLANT_OUTPUTS, PLANT_OUTPUTS_MEASURED, _loop, tracking_error
         w0 = time.perf_counter()
+        if r.get("tau_applied"):
+            return {"run": r["run"], "outcome": "failed",
+                    "message": "fmpy master: no tau_applied wiring (the thrusters' tau into the controller's "
+                               "tau_applied input): run it with the rust master",
+                    "steps": None, "metrics": None, "wall_time": 0.0}
         n = int(round(r["t_end"] / r["h"]))
         p = c = thr = None
         measured = bool(r.get("measured"))

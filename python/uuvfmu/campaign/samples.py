@@ -1,18 +1,24 @@
 """The campaign's samples: seeded Latin hypercube designs (scipy.stats.qmc) mapped onto the
 perturbed parameters (docs/CAMPAIGN.md, "Samples").
 
-Two stages share the mapping:
+Three stages share the mapping:
   * "main": `samples` vehicles at the perturbation size `perturbation.size`;
   * "curve": `curve.samples` vehicles (a design of their own), each at every size of
     `curve.sizes`: the same unit points scaled, so the robustness curve compares sizes on
-    common samples.
+    common samples;
+  * "disturbance": `disturbance_curve.samples` vehicles (a design of their own) at the size
+    `perturbation.size`, each at every scale of `disturbance_curve.scales`: the scale replaces
+    the point's `disturbance_scale`, so the disturbance curve compares scales on common samples.
 A unit point u in [0, 1)^d gives, per axis: a vehicle parameter x0 * (1 + size (2u - 1)),
 where x0 is the plant FMU's start value (the controller's nominal model is the same data and
 is not perturbed); a range [a, b] as a + (b - a) u; a list of choices as the
-floor(u * len)-th; the delay as u >= 1/2; the failed thruster, with probability p and
-candidates c_1..c_m, as c_(floor(u m / p) + 1) for u < p and 0 (none) otherwise.
+floor(u * len)-th (the communication step, the allocation); the delay as u >= 1/2; the failed
+thruster, with probability p and candidates c_1..c_m, as c_(floor(u m / p) + 1) for u < p and
+0 (none) otherwise.
 
-Sample ids: main 0 .. samples-1, then curve size j, vehicle i at samples + j * curve.samples + i.
+Sample ids: main 0 .. samples-1, then curve size j, vehicle i at samples + j * curve.samples + i,
+then disturbance scale k, vehicle i at samples + len(curve.sizes) * curve.samples
++ k * disturbance_curve.samples + i.
 Each sample has its own seed, SeedSequence([campaign seed, id]), recorded with it; with the
 Gauss-Markov current or measurement noise on, it is the plant's `seed` (as a signed 32-bit
 integer, the same bits), so a sample's random components are those of its own seed.
@@ -31,7 +37,7 @@ from .. import scenario as sc
 from .config import CONTROLLERS, NOISE_CHANNELS, Config, ConfigError
 
 # The design's per-stage stream (SeedSequence([seed, stage])).
-_STAGE = {"main": 0, "curve": 1}
+_STAGE = {"main": 0, "curve": 1, "disturbance": 2}
 
 
 @dataclass(frozen=True)
@@ -61,7 +67,7 @@ class Axis:
 
 
 # The axes whose values are categories, not quantities (the drivers leave them out).
-CATEGORICAL = ("thruster_failed",)
+CATEGORICAL = ("thruster_failed", "allocation")
 
 
 @dataclass(frozen=True)
@@ -106,6 +112,10 @@ def axes(config: Config, plant_fmu: PathArg) -> list[Axis]:
     if o.failed_thruster:
         out.append(Axis("thruster_failed", "failed", choices=tuple(float(x) for x in o.failed_thruster),
                         probability=o.failure_probability))
+    if o.failure_time:
+        out.append(Axis("failure_time", "range", low=o.failure_time[0], high=o.failure_time[1]))
+    if o.allocation:
+        out.append(Axis("allocation", "choice", choices=tuple(float(x) for x in o.allocation)))
     return out
 
 
@@ -121,14 +131,16 @@ def sample_seed(config: Config, sample_id: int) -> int:
 
 
 def samples(config: Config, plant_fmu: PathArg) -> list[Sample]:
-    """Every sample of the campaign, main stage first, by id."""
+    """Every sample of the campaign, by id: the main stage, the curve, the disturbance curve."""
     ax = axes(config, plant_fmu)
     out: list[Sample] = []
 
-    def add(stage: str, size: float, u: np.ndarray) -> None:
+    def add(stage: str, size: float, u: np.ndarray, scale: float | None = None) -> None:
         sid = len(out)
-        out.append(Sample(id=sid, stage=stage, size=size, seed=sample_seed(config, sid),
-                          values={a.name: a.value(float(x), size) for a, x in zip(ax, u)}))
+        values = {a.name: a.value(float(x), size) for a, x in zip(ax, u)}
+        if scale is not None:
+            values["disturbance_scale"] = scale
+        out.append(Sample(id=sid, stage=stage, size=size, seed=sample_seed(config, sid), values=values))
 
     for u in _design(config, "main", config.samples, len(ax)):
         add("main", config.perturbation.size, u)
@@ -136,6 +148,10 @@ def samples(config: Config, plant_fmu: PathArg) -> list[Sample]:
     for size in config.curve.sizes:
         for u in curve:
             add("curve", size, u)
+    disturbance = _design(config, "disturbance", config.disturbance_curve.samples, len(ax))
+    for scale in config.disturbance_curve.scales:
+        for u in disturbance:
+            add("disturbance", config.perturbation.size, u, scale)
     return out
 
 
@@ -149,8 +165,10 @@ def request(config: Config, s: Sample, controller: str, plant_fmu: PathArg,
     """The run of sample `s` under `controller` as the campaign worker takes it
     (uuv_master::campaign::RunRequest): the paper scenario's values, the sample's, the fixed
     ones, by FMI 2.0 name. With the thruster FMU in the loop the request has `thrusters`
-    (its parameters; `thrusters_fmu` names them, the worker side adds the FMU's path), with
-    measurement noise `measured`; without them it has neither key."""
+    (its parameters; `thrusters_fmu` names them, the worker side adds the FMU's path) and, with
+    `optional.tau_applied`, `tau_applied` (the worker wires the thrusters' tau into the
+    controller's `tau_applied` input); with measurement noise `measured`; without them it has
+    none of these keys."""
     v = dict(s.values)
     h = v.pop("h", config.h)
     factor = v.pop("saturation", None)
@@ -159,6 +177,7 @@ def request(config: Config, s: Sample, controller: str, plant_fmu: PathArg,
     down, gm = v.pop("current_down", None), v.pop("current_gm_std", None)
     noise = v.pop("noise_scale", None)
     failed = v.pop("thruster_failed", None)
+    failure_time, allocation = v.pop("failure_time", None), v.pop("allocation", None)
     plant = {**sc.expand(plant_fmu, sc.PAPER["plant"]), **v}
     ctrl = {**sc.expand(controller_fmu, {**sc.PAPER["controller"], "mode": CONTROLLERS[controller]})}
     if factor is not None:
@@ -199,8 +218,20 @@ def request(config: Config, s: Sample, controller: str, plant_fmu: PathArg,
         if thrusters_fmu is None:
             raise ValueError("a campaign with the thruster FMU needs thrusters_fmu")
         thr: dict[str, Any] = {} if failed is None else {"thruster_failed": int(failed)}
+        sampled: sc.Params = {}
+        if failure_time is not None:
+            sampled["failure_time"] = failure_time
+        if allocation is not None:
+            sampled["allocation"] = int(allocation)
+        try:
+            thr.update(sc.expand(thrusters_fmu, sampled))
+        except KeyError as e:
+            raise ConfigError(f"optional: the thruster FMU has no parameter for an axis of this campaign: "
+                              f"{e.args[0]}") from None
         thr.update(sc.expand(thrusters_fmu, config.fixed.get("thrusters", {})))
         req["thrusters"] = thr
+        if o.tau_applied:
+            req["tau_applied"] = True
     if noise is not None:
         req["measured"] = True
     return req
