@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="uuv_thrusters" guid="{596666ca-68cd-5f81-89cd-1e4dbb13a92d}" description="Thrusters of a 5-DOF UUV (BlueROV2 Heavy by default): allocation of the commanded generalized force with the roll moment at zero, T200 limits with direct allocation, failures, dead band, first-order lag and electrical power" author="uuv-fmu" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="uuv_thrusters" guid="{d81fb323-ff75-50c7-9bf7-dc4b12e9b0be}" description="Thrusters of a 5-DOF UUV (BlueROV2 Heavy by default): allocation of the commanded generalized force with the roll moment at zero, T200 limits with direct allocation, failures, dead band, first-order lag and electrical power" author="uuv-fmu" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="uuv_thrusters" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -172,11 +172,50 @@
     <ScalarVariable name="power_reverse" valueReference="48" description="Power coefficient c in P = c |T|^1.5, reverse thrust [W/N^1.5]" causality="parameter" variability="fixed" initial="exact">
       <Real start="1.45" min="0.0"/>
     </ScalarVariable>
+    <ScalarVariable name="failure_time" valueReference="49" description="When the failed thruster stops producing thrust (at or before the start: from the start)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="detection_delay" valueReference="50" description="How long after failure_time the allocation learns of the failure (until then it still counts on the failed thruster)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0.0" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_alloc[1]" valueReference="51" description="Body-frame force/moment the thrusts settle at for the command tau_cmd held (the allocation after limits, dead band and failures: what the actuators can give; wire to the controller's tau_applied), surge/x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_alloc[2]" valueReference="52" description="Body-frame force/moment the thrusts settle at for the command tau_cmd held (the allocation after limits, dead band and failures: what the actuators can give; wire to the controller's tau_applied), sway/y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_alloc[3]" valueReference="53" description="Body-frame force/moment the thrusts settle at for the command tau_cmd held (the allocation after limits, dead band and failures: what the actuators can give; wire to the controller's tau_applied), heave/z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_alloc[4]" valueReference="54" description="Body-frame force/moment the thrusts settle at for the command tau_cmd held (the allocation after limits, dead band and failures: what the actuators can give; wire to the controller's tau_applied), pitch/theta" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_alloc[5]" valueReference="55" description="Body-frame force/moment the thrusts settle at for the command tau_cmd held (the allocation after limits, dead band and failures: what the actuators can give; wire to the controller's tau_applied), yaw/psi" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
     <ScalarVariable name="layout" valueReference="0" description="Thruster layout: 1 = BlueROV2 Heavy (8 thrusters), 2 = five thrusters, one per controlled DOF" causality="parameter" variability="fixed" initial="exact">
       <Integer start="1" min="1" max="2"/>
     </ScalarVariable>
-    <ScalarVariable name="thruster_failed" valueReference="1" description="The failed thruster (1..8; it produces nothing), 0 = none" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="thruster_failed" valueReference="1" description="The failed thruster (1..8; it produces nothing from failure_time on), 0 = none" causality="parameter" variability="fixed" initial="exact">
       <Integer start="0" min="0" max="8"/>
+    </ScalarVariable>
+    <ScalarVariable name="allocation" valueReference="2" description="Where the limits bind: 1 = direct (the command scaled down in its direction), 2 = prioritized (the components met in the order of priority)" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="2" min="1" max="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="priority_surge" valueReference="3" description="Priority rank of the surge/x component in prioritized allocation (1 = met first; the five ranks are 1..5, each once)" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="4" min="1" max="5"/>
+    </ScalarVariable>
+    <ScalarVariable name="priority_sway" valueReference="4" description="Priority rank of the sway/y component in prioritized allocation (1 = met first; the five ranks are 1..5, each once)" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="5" min="1" max="5"/>
+    </ScalarVariable>
+    <ScalarVariable name="priority_heave" valueReference="5" description="Priority rank of the heave/z component in prioritized allocation (1 = met first; the five ranks are 1..5, each once)" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="2" min="1" max="5"/>
+    </ScalarVariable>
+    <ScalarVariable name="priority_pitch" valueReference="6" description="Priority rank of the pitch/theta component in prioritized allocation (1 = met first; the five ranks are 1..5, each once)" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="1" min="1" max="5"/>
+    </ScalarVariable>
+    <ScalarVariable name="priority_yaw" valueReference="7" description="Priority rank of the yaw/psi component in prioritized allocation (1 = met first; the five ranks are 1..5, each once)" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="3" min="1" max="5"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -197,6 +236,11 @@
       <Unknown index="19" dependencies="" dependenciesKind=""/>
       <Unknown index="20" dependencies="" dependenciesKind=""/>
       <Unknown index="21" dependencies="" dependenciesKind=""/>
+      <Unknown index="52" dependencies="1 2 3 4 5" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="53" dependencies="1 2 3 4 5" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="54" dependencies="1 2 3 4 5" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="55" dependencies="1 2 3 4 5" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="56" dependencies="1 2 3 4 5" dependenciesKind="dependent dependent dependent dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="6"/>
@@ -215,6 +259,11 @@
       <Unknown index="19"/>
       <Unknown index="20"/>
       <Unknown index="21"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

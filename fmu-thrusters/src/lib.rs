@@ -4,18 +4,23 @@
 //! [`uuv::thrusters::Thrusters`] (docs/MODEL.md, "Thrusters"). Everything FMI is in `fmi2-cs`
 //! and `fmi3-cs`.
 
+use std::cell::Cell;
 use std::sync::LazyLock;
 
 use fmu_core::{
     BaseUnit, IntegerVar, Model, ModelDescription, Num, RealVar, StepCheck, StepError, Values,
 };
 use serde::{Deserialize, Serialize};
+use uuv::ModelError;
 use uuv::thrusters::{
-    MAX_THRUSTERS, ThrusterConfig, ThrusterLayout, Thrusters, WEIGHT_MAX, WEIGHT_MIN,
+    Allocation, AllocationMethod, MAX_THRUSTERS, ThrusterConfig, ThrusterLayout, Thrusters,
+    WEIGHT_MAX, WEIGHT_MIN,
 };
 use uuv::{AXIS_LABELS, Vector5, axis_unit};
 
-pub use uuv_fmu_vr::thrusters::{LAYOUT_BLUEROV2_HEAVY, LAYOUT_FIVE, vr};
+pub use uuv_fmu_vr::thrusters::{
+    ALLOCATION_DIRECT, ALLOCATION_PRIORITIZED, LAYOUT_BLUEROV2_HEAVY, LAYOUT_FIVE, vr,
+};
 
 const N: usize = MAX_THRUSTERS;
 
@@ -23,6 +28,15 @@ const N: usize = MAX_THRUSTERS;
 fn on_axis(what: &str, i: usize) -> String {
     format!("{what}, {}", AXIS_LABELS[i])
 }
+
+/// The priority parameters of X, Y, Z, M, N.
+pub const PRIORITY_NAMES: [&str; 5] = [
+    "priority_surge",
+    "priority_sway",
+    "priority_heave",
+    "priority_pitch",
+    "priority_yaw",
+];
 
 /// `what, thruster k` (1-based).
 fn on_thruster(what: &str, i: usize) -> String {
@@ -32,6 +46,21 @@ fn on_thruster(what: &str, i: usize) -> String {
 static DESCRIPTION: LazyLock<ModelDescription> = LazyLock::new(|| {
     let d = ThrusterConfig::default();
     let force = |i| axis_unit(i, "N", "N.m");
+    let tau_cmd_vrs: Vec<u32> = (vr::TAU_CMD..vr::TAU_CMD + 5).collect();
+    // Scalars rather than an array: FMI 3.0 arrays here are Float64 only.
+    let priority = |i: usize| {
+        IntegerVar::parameter(
+            PRIORITY_NAMES[i],
+            vr::PRIORITY + i as u32,
+            &format!(
+                "Priority rank of the {} component in prioritized allocation (1 = met first; the five ranks are 1..5, each once)",
+                AXIS_LABELS[i]
+            ),
+        )
+        .start(i32::from(d.priority[i]))
+        .min(1)
+        .max(5)
+    };
     let per_thruster = |what: &'static str, unit: &'static str, starts: [f64; N]| {
         move |i, n: &str, v| {
             RealVar::parameter(n, v, &on_thruster(what, i))
@@ -101,8 +130,21 @@ static DESCRIPTION: LazyLock<ModelDescription> = LazyLock::new(|| {
     .real(RealVar::parameter("tau_lag", vr::TAU_LAG, "Time constant of the first-order thrust lag (0: none)").unit("s").start(d.tau_lag).min(0.0))
     .real(RealVar::parameter("power_forward", vr::POWER_FORWARD, "Power coefficient c in P = c |T|^1.5, forward thrust [W/N^1.5]").start(d.power_forward).min(0.0))
     .real(RealVar::parameter("power_reverse", vr::POWER_REVERSE, "Power coefficient c in P = c |T|^1.5, reverse thrust [W/N^1.5]").start(d.power_reverse).min(0.0))
+    .real(RealVar::parameter("failure_time", vr::FAILURE_TIME, "When the failed thruster stops producing thrust (at or before the start: from the start)").unit("s").start(d.failure_time))
+    .real(RealVar::parameter("detection_delay", vr::DETECTION_DELAY, "How long after failure_time the allocation learns of the failure (until then it still counts on the failed thruster)").unit("s").start(d.detection_delay).min(0.0))
+    .real_vector::<5>("tau_alloc", vr::TAU_ALLOC, |i, n: &str, v| {
+        RealVar::output(n, v, &on_axis("Body-frame force/moment the thrusts settle at for the command tau_cmd held (the allocation after limits, dead band and failures: what the actuators can give; wire to the controller's tau_applied)", i))
+            .unit(force(i))
+            .depends_on(&tau_cmd_vrs)
+    })
     .integer(IntegerVar::parameter("layout", vr::LAYOUT, "Thruster layout: 1 = BlueROV2 Heavy (8 thrusters), 2 = five thrusters, one per controlled DOF").start(LAYOUT_BLUEROV2_HEAVY).min(1).max(2))
-    .integer(IntegerVar::parameter("thruster_failed", vr::THRUSTER_FAILED, "The failed thruster (1..8; it produces nothing), 0 = none").start(0).min(0).max(8))
+    .integer(IntegerVar::parameter("thruster_failed", vr::THRUSTER_FAILED, "The failed thruster (1..8; it produces nothing from failure_time on), 0 = none").start(0).min(0).max(8))
+    .integer(IntegerVar::parameter("allocation", vr::ALLOCATION, "Where the limits bind: 1 = direct (the command scaled down in its direction), 2 = prioritized (the components met in the order of priority)").start(ALLOCATION_PRIORITIZED).min(1).max(2))
+    .integer(priority(0))
+    .integer(priority(1))
+    .integer(priority(2))
+    .integer(priority(3))
+    .integer(priority(4))
     .build()
 });
 
@@ -112,6 +154,23 @@ pub struct ThrustersFmuState {
     pub thrusters: Thrusters,
     /// alpha of the last allocation (1 before the first step).
     pub alpha: f64,
+    /// The command that the outputs' `tau_alloc` allocated, for the step from the same point
+    /// with the same `tau_cmd` to reuse (a masters sets the command, reads the outputs, then
+    /// steps). A memo of a pure function: not part of the FMU state's content.
+    #[serde(skip)]
+    allocated: Cell<Option<Allocated>>,
+}
+
+/// [`Thrusters::command`] of `tau_cmd` (its bits) at `t`.
+#[derive(Debug, Clone, Copy)]
+struct Allocated {
+    tau_cmd: [u64; 5],
+    t: f64,
+    command: Allocation,
+}
+
+fn bits(x: &Vector5) -> [u64; 5] {
+    std::array::from_fn(|i| x[i].to_bits())
 }
 
 /// The thruster FMU.
@@ -139,12 +198,37 @@ impl UuvThrusters {
                 ));
             }
         }
+        let allocation = match values.integer(vr::ALLOCATION) {
+            ALLOCATION_DIRECT => AllocationMethod::Direct,
+            ALLOCATION_PRIORITIZED => AllocationMethod::Prioritized,
+            other => {
+                return Err(format!(
+                    "allocation = {other}: expected 1 (direct) or 2 (prioritized)"
+                ));
+            }
+        };
+        let mut priority = [0u8; 5];
+        for (i, p) in priority.iter_mut().enumerate() {
+            let rank = values.integer(vr::PRIORITY + i as u32);
+            let seen = (0..i as u32).any(|j| values.integer(vr::PRIORITY + j) == rank);
+            if !(1..=5).contains(&rank) || seen {
+                return Err(format!(
+                    "{} = {rank}: the five priority ranks must be 1..5, each once",
+                    PRIORITY_NAMES[i]
+                ));
+            }
+            *p = rank as u8;
+        }
         Ok(ThrusterConfig {
             layout,
             forward_max: values.reals::<N>(vr::FORWARD_MAX),
             reverse_max: values.reals::<N>(vr::REVERSE_MAX),
             weights: values.reals::<N>(vr::WEIGHTS),
             failed,
+            failure_time: values.real(vr::FAILURE_TIME),
+            detection_delay: values.real(vr::DETECTION_DELAY),
+            allocation,
+            priority,
             dead_band: values.real(vr::DEAD_BAND),
             tau_lag: values.real(vr::TAU_LAG),
             power_forward: values.real(vr::POWER_FORWARD),
@@ -168,13 +252,14 @@ impl Model for UuvThrusters {
         Ok(ThrustersFmuState {
             thrusters,
             alpha: 1.0,
+            allocated: Cell::new(None),
         })
     }
 
     fn update_outputs(
         st: &ThrustersFmuState,
         values: &mut Values,
-        _time: f64,
+        time: f64,
     ) -> Result<(), String> {
         let out = st.thrusters.outputs(st.alpha);
         values.set_reals_from(vr::TAU, out.tau.as_slice());
@@ -182,7 +267,23 @@ impl Model for UuvThrusters {
         values.set_real(vr::POWER, out.power);
         values.set_real(vr::ALPHA, out.alpha);
         values.set_real(vr::ROLL_MOMENT, out.roll);
-        Ok(())
+        // tau_alloc: a direct feedthrough of tau_cmd, the allocation the next step will hold.
+        let tau_cmd = Vector5::from(values.reals::<5>(vr::TAU_CMD));
+        match st.thrusters.command(&tau_cmd, time) {
+            Ok(command) => {
+                values.set_reals_from(vr::TAU_ALLOC, command.tau.as_slice());
+                st.allocated.set(Some(Allocated {
+                    tau_cmd: bits(&tau_cmd),
+                    t: time,
+                    command,
+                }));
+                Ok(())
+            }
+            Err(e) => {
+                values.set_reals_from(vr::TAU_ALLOC, &[f64::NAN; 5]);
+                Err(e.to_string())
+            }
+        }
     }
 
     fn check_step(_st: &ThrustersFmuState, _values: &Values, _h: f64) -> StepCheck {
@@ -196,10 +297,12 @@ impl Model for UuvThrusters {
         h: f64,
     ) -> Result<(), StepError> {
         let tau_cmd = Vector5::from(values.reals::<5>(vr::TAU_CMD));
-        let out = st
-            .thrusters
-            .step(&tau_cmd, h)
-            .map_err(|e| StepError::Error(format!("step from t = {} s: {e}", Num(t))))?;
+        let error = |e: ModelError| StepError::Error(format!("step from t = {} s: {e}", Num(t)));
+        let command = match st.allocated.take() {
+            Some(m) if m.t == t && m.tau_cmd == bits(&tau_cmd) => m.command,
+            _ => st.thrusters.command(&tau_cmd, t).map_err(error)?,
+        };
+        let out = st.thrusters.advance(&command, t, h).map_err(error)?;
         st.alpha = out.alpha;
         Ok(())
     }

@@ -21,9 +21,14 @@ pub mod vr {
     pub const TAU_LAG: u32 = 46;
     pub const POWER_FORWARD: u32 = 47;
     pub const POWER_REVERSE: u32 = 48;
+    pub const FAILURE_TIME: u32 = 49;
+    pub const DETECTION_DELAY: u32 = 50;
+    pub const TAU_ALLOC: u32 = 51;
     /// Integer value references.
     pub const LAYOUT: u32 = 0;
     pub const THRUSTER_FAILED: u32 = 1;
+    pub const ALLOCATION: u32 = 2;
+    pub const PRIORITY: u32 = 3;
 }
 
 /// `layout`: the BlueROV2 Heavy's eight thrusters.
@@ -31,5 +36,10 @@ pub const LAYOUT_BLUEROV2_HEAVY: i32 = 1;
 /// `layout`: five thrusters, one per controlled DOF (the paper's vehicle).
 pub const LAYOUT_FIVE: i32 = 2;
 
+/// `allocation`: the command scaled down in its direction where the limits bind.
+pub const ALLOCATION_DIRECT: i32 = 1;
+/// `allocation`: the components met in priority order where the limits bind.
+pub const ALLOCATION_PRIORITIZED: i32 = 2;
+
 /// The number of Real value references (0 .. N_REALS): the first one that names no variable.
-pub const N_REALS: u32 = vr::POWER_REVERSE + 1;
+pub const N_REALS: u32 = vr::TAU_ALLOC + 5;

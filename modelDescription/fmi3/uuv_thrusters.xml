@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="uuv_thrusters" instantiationToken="{c4afa2e5-2020-5717-84db-a4073a52e2de}" description="Thrusters of a 5-DOF UUV (BlueROV2 Heavy by default): allocation of the commanded generalized force with the roll moment at zero, T200 limits with direct allocation, failures, dead band, first-order lag and electrical power" author="uuv-fmu" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi3-cs 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="uuv_thrusters" instantiationToken="{0ad609fe-b25d-56e7-8806-e898f9228df7}" description="Thrusters of a 5-DOF UUV (BlueROV2 Heavy by default): allocation of the commanded generalized force with the roll moment at zero, T200 limits with direct allocation, failures, dead band, first-order lag and electrical power" author="uuv-fmu" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi3-cs 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="uuv_thrusters" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -51,8 +51,19 @@
     <Float64 name="tau_lag" valueReference="1046" description="Time constant of the first-order thrust lag (0: none)" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.0" start="0.05"/>
     <Float64 name="power_forward" valueReference="1047" description="Power coefficient c in P = c |T|^1.5, forward thrust [W/N^1.5]" causality="parameter" variability="fixed" initial="exact" min="0.0" start="0.997"/>
     <Float64 name="power_reverse" valueReference="1048" description="Power coefficient c in P = c |T|^1.5, reverse thrust [W/N^1.5]" causality="parameter" variability="fixed" initial="exact" min="0.0" start="1.45"/>
+    <Float64 name="failure_time" valueReference="1049" description="When the failed thruster stops producing thrust (at or before the start: from the start)" causality="parameter" variability="fixed" initial="exact" unit="s" start="0.0"/>
+    <Float64 name="detection_delay" valueReference="1050" description="How long after failure_time the allocation learns of the failure (until then it still counts on the failed thruster)" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.0" start="0.0"/>
+    <Float64 name="tau_alloc" valueReference="1051" description="Body-frame force/moment the thrusts settle at for the command tau_cmd held (the allocation after limits, dead band and failures: what the actuators can give; wire to the controller's tau_applied); elements: surge/x, sway/y, heave/z, pitch/theta, yaw/psi; unit per element: N, N, N, N.m, N.m" causality="output" variability="continuous" initial="calculated">
+      <Dimension start="5"/>
+    </Float64>
     <Int32 name="layout" valueReference="2000" description="Thruster layout: 1 = BlueROV2 Heavy (8 thrusters), 2 = five thrusters, one per controlled DOF" causality="parameter" variability="fixed" initial="exact" min="1" max="2" start="1"/>
-    <Int32 name="thruster_failed" valueReference="2001" description="The failed thruster (1..8; it produces nothing), 0 = none" causality="parameter" variability="fixed" initial="exact" min="0" max="8" start="0"/>
+    <Int32 name="thruster_failed" valueReference="2001" description="The failed thruster (1..8; it produces nothing from failure_time on), 0 = none" causality="parameter" variability="fixed" initial="exact" min="0" max="8" start="0"/>
+    <Int32 name="allocation" valueReference="2002" description="Where the limits bind: 1 = direct (the command scaled down in its direction), 2 = prioritized (the components met in the order of priority)" causality="parameter" variability="fixed" initial="exact" min="1" max="2" start="2"/>
+    <Int32 name="priority_surge" valueReference="2003" description="Priority rank of the surge/x component in prioritized allocation (1 = met first; the five ranks are 1..5, each once)" causality="parameter" variability="fixed" initial="exact" min="1" max="5" start="4"/>
+    <Int32 name="priority_sway" valueReference="2004" description="Priority rank of the sway/y component in prioritized allocation (1 = met first; the five ranks are 1..5, each once)" causality="parameter" variability="fixed" initial="exact" min="1" max="5" start="5"/>
+    <Int32 name="priority_heave" valueReference="2005" description="Priority rank of the heave/z component in prioritized allocation (1 = met first; the five ranks are 1..5, each once)" causality="parameter" variability="fixed" initial="exact" min="1" max="5" start="2"/>
+    <Int32 name="priority_pitch" valueReference="2006" description="Priority rank of the pitch/theta component in prioritized allocation (1 = met first; the five ranks are 1..5, each once)" causality="parameter" variability="fixed" initial="exact" min="1" max="5" start="1"/>
+    <Int32 name="priority_yaw" valueReference="2007" description="Priority rank of the yaw/psi component in prioritized allocation (1 = met first; the five ranks are 1..5, each once)" causality="parameter" variability="fixed" initial="exact" min="1" max="5" start="3"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="1005" dependencies="" dependenciesKind=""/>
@@ -60,10 +71,12 @@
     <Output valueReference="1018" dependencies="" dependenciesKind=""/>
     <Output valueReference="1019" dependencies="" dependenciesKind=""/>
     <Output valueReference="1020" dependencies="" dependenciesKind=""/>
+    <Output valueReference="1051" dependencies="1000" dependenciesKind="dependent"/>
     <InitialUnknown valueReference="1005"/>
     <InitialUnknown valueReference="1010"/>
     <InitialUnknown valueReference="1018"/>
     <InitialUnknown valueReference="1019"/>
     <InitialUnknown valueReference="1020"/>
+    <InitialUnknown valueReference="1051"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -80,7 +80,10 @@ fn the_fmu_gives_the_librarys_bits_and_saturates() {
             (want[13], want[14], want[15]) = (out.power, out.alpha, out.roll);
             assert_eq!(bits(&[*o]), bits(&[want]), "failed = {failed}, step {k}");
             if k < STEPS {
-                alpha = lib.step(&Vector5::from(command(k)), H).unwrap().alpha;
+                alpha = lib
+                    .step(&Vector5::from(command(k)), k as f64 * H, H)
+                    .unwrap()
+                    .alpha;
                 saturated += usize::from(alpha < 1.0);
             }
         }

@@ -261,7 +261,7 @@ impl Reference {
         self.law
             .advance(&mut self.law_state, &self.inputs, &r, H)
             .unwrap();
-        self.alpha = self.thr.step(&s.control.tau, H).unwrap().alpha;
+        self.alpha = self.thr.step(&s.control.tau, tk, H).unwrap().alpha;
         self.k += 1;
         self.t_state = tk + H;
         Ok((s, t))

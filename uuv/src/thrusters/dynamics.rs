@@ -134,13 +134,25 @@ impl Thrusters {
     }
 
     /// Allocates `tau_cmd` at communication point t ([`Thrusters::command`]) and advances the
-    /// actual thrusts over a step h [s] with that command held:
-    /// T <- T_c + (T - T_c) exp(-h / tau_lag), the exact solution of tau_lag T' = T_c - T over
-    /// the step. A failed thruster's thrust is 0 at every point from `failure_time` on. On
+    /// actual thrusts over a step h [s] with that command held ([`Thrusters::advance`]). On
     /// error the state is unchanged.
     pub fn step(
         &mut self,
         tau_cmd: &Vector5,
+        t: f64,
+        h: f64,
+    ) -> Result<ThrusterOutputs, ModelError> {
+        let cmd = self.command(tau_cmd, t)?;
+        self.advance(&cmd, t, h)
+    }
+
+    /// Advances the actual thrusts from communication point t over a step h [s] with `cmd`,
+    /// the [`Thrusters::command`] at t, held: T <- T_c + (T - T_c) exp(-h / tau_lag), the
+    /// exact solution of tau_lag T' = T_c - T over the step. A failed thruster's thrust is 0
+    /// at every point from `failure_time` on. On error the state is unchanged.
+    pub fn advance(
+        &mut self,
+        cmd: &Allocation,
         t: f64,
         h: f64,
     ) -> Result<ThrusterOutputs, ModelError> {
@@ -156,7 +168,6 @@ impl Thrusters {
         if !t.is_finite() {
             return Err(ModelError::NonFinite { quantity: "t" });
         }
-        let cmd = self.command(tau_cmd, t)?;
         let decay = if self.config.tau_lag > 0.0 {
             exp(-h / self.config.tau_lag)
         } else {
