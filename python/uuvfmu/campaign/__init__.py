@@ -183,7 +183,7 @@ def rerun(out: PathArg, sample_id: int, controllers: Sequence[str] | None = None
     if (out / FMUS_FILE).is_file() and json.loads((out / FMUS_FILE).read_text()) != _fmu_digests(plant, ctrl, thr):
         print(f"warning: the FMUs in {plant.parent} are not the ones this campaign ran ({out / FMUS_FILE})")
     if config.optional.uses_thrusters and config.optional.tau_applied:
-        print("warning: the campaign wired the thrusters' tau into the controller's tau_applied, which the fmpy "
+        print("warning: the campaign wired the thrusters' tau_alloc into the controller's tau_applied, which the fmpy "
               "master does not: the rerun's trajectory is not the campaign's run")
     records = read_records(out / RUNS_FILE)
     d = out / "rerun"

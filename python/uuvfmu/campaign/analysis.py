@@ -488,7 +488,7 @@ def _optional_text(config: Config) -> str:
     if o.allocation:
         parts.append("the allocation one of " + ", ".join(f"{k} ({ALLOCATIONS[k]})" for k in o.allocation))
     if o.uses_thrusters and o.tau_applied:
-        parts.append("the thrusters' tau wired to the controller's tau_applied")
+        parts.append("the thrusters' tau_alloc wired to the controller's tau_applied")
     return ("Optional axes: " + "; ".join(parts) + ".") if parts else ""
 
 

@@ -105,8 +105,8 @@ class OptionalAxes:
     # candidate allocation methods (the thruster FMU's `allocation`, ALLOCATIONS), one per
     # sample, each equally likely; implies thrusters
     allocation: tuple[int, ...] = ()
-    # with the thruster FMU: the worker wires the thrusters' allocated tau into the
-    # controller's `tau_applied` input
+    # with the thruster FMU: the worker wires the thrusters' `tau_alloc` (the force their
+    # allocation yields) into the controller's `tau_applied` input
     tau_applied: bool = True
     current: Current = field(default_factory=Current)
     noise: Noise = field(default_factory=Noise)
@@ -356,8 +356,9 @@ def from_dict(d: Mapping[str, Any]) -> Config:
         raise _err("fixed.thrusters", "set without the thruster FMU in the loop (optional.thrusters = true, "
                                       "optional.failed_thruster or optional.allocation)")
     if master == "fmpy" and optional.uses_thrusters and optional.tau_applied:
-        raise _err("optional.tau_applied", "the fmpy master does not wire the thrusters' tau into the controller's "
-                                           "tau_applied: set optional.tau_applied = false, or master = \"rust\"")
+        raise _err("optional.tau_applied", "the fmpy master does not wire the thrusters' tau_alloc into the "
+                                           "controller's tau_applied: set optional.tau_applied = false, or "
+                                           "master = \"rust\"")
     return Config(
         seed=_int("seed", d.get("seed", base.seed), 0),
         samples=_int("samples", d.get("samples", base.samples), 0),

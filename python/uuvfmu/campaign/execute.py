@@ -17,7 +17,7 @@ Each worker process keeps one master for its life:
   * "fmpy": fmpy FMU2Slave instances driven by uuvfmu.master's loop.
 With the thruster FMU (a request with `thrusters`) it travels in the payload too
 (thrusters.fmu), and both masters put it between the controller and the plant; only the rust
-master wires the thrusters' tau into the controller's `tau_applied` (a request with
+master wires the thrusters' tau_alloc into the controller's `tau_applied` (a request with
 `tau_applied`: the fmpy master fails such a run).
 Both start every run from fmi2Reset of the kept instances (fresh ones after a run that did not
 end OK). A run's record depends on its request only: the tables do not depend on the number of
@@ -233,7 +233,7 @@ class _FmpyMaster:
         w0 = time.perf_counter()
         if r.get("tau_applied"):
             return {"run": r["run"], "outcome": "failed",
-                    "message": "fmpy master: no tau_applied wiring (the thrusters' tau into the controller's "
+                    "message": "fmpy master: no tau_applied wiring (the thrusters' tau_alloc into the controller's "
                                "tau_applied input): run it with the rust master",
                     "steps": None, "metrics": None, "wall_time": 0.0}
         n = int(round(r["t_end"] / r["h"]))

@@ -166,7 +166,7 @@ def request(config: Config, s: Sample, controller: str, plant_fmu: PathArg,
     (uuv_master::campaign::RunRequest): the paper scenario's values, the sample's, the fixed
     ones, by FMI 2.0 name. With the thruster FMU in the loop the request has `thrusters`
     (its parameters; `thrusters_fmu` names them, the worker side adds the FMU's path) and, with
-    `optional.tau_applied`, `tau_applied` (the worker wires the thrusters' tau into the
+    `optional.tau_applied`, `tau_applied` (the worker wires the thrusters' tau_alloc into the
     controller's `tau_applied` input); with measurement noise `measured`; without them it has
     none of these keys."""
     v = dict(s.values)
