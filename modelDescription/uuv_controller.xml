@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="uuv_controller" guid="{9b9a7b27-f917-5b4b-a39f-695fe3528061}" description="Trajectory-tracking controller of a 5-DOF UUV: finite-time dynamic-surface second-order sliding mode (FTDSMC, eqs. 10-18) or the PD baseline (eqs. 30-31), sampled at the communication step" author="uuv-fmu" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="uuv_controller" guid="{edfe9a67-9f0d-5613-bedf-ccdd55538ea1}" description="Trajectory-tracking controller of a 5-DOF UUV: finite-time dynamic-surface second-order sliding mode (FTDSMC, eqs. 10-18) or the PD baseline (eqs. 30-31), sampled at the communication step" author="uuv-fmu" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="uuv_controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/s">
@@ -445,6 +445,21 @@
     <ScalarVariable name="levant_L[5]" valueReference="123" description="Lipschitz constant of Levant's differentiator (rho2_source = 3), yaw/psi (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s3" start="200.0" min="2.2250738585072014e-308"/>
     </ScalarVariable>
+    <ScalarVariable name="tau_applied[1]" valueReference="124" description="Body-frame force/moment the actuators produced for this sample's tau (wire the thrusters' tau_alloc here; read only by the FTDSMC step and only when tau_applied_wired: its anti-windup acts on the shortfall from the unsaturated command), surge/x" causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_applied[2]" valueReference="125" description="Body-frame force/moment the actuators produced for this sample's tau (wire the thrusters' tau_alloc here; read only by the FTDSMC step and only when tau_applied_wired: its anti-windup acts on the shortfall from the unsaturated command), sway/y" causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_applied[3]" valueReference="126" description="Body-frame force/moment the actuators produced for this sample's tau (wire the thrusters' tau_alloc here; read only by the FTDSMC step and only when tau_applied_wired: its anti-windup acts on the shortfall from the unsaturated command), heave/z" causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_applied[4]" valueReference="127" description="Body-frame force/moment the actuators produced for this sample's tau (wire the thrusters' tau_alloc here; read only by the FTDSMC step and only when tau_applied_wired: its anti-windup acts on the shortfall from the unsaturated command), pitch/theta" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_applied[5]" valueReference="128" description="Body-frame force/moment the actuators produced for this sample's tau (wire the thrusters' tau_alloc here; read only by the FTDSMC step and only when tau_applied_wired: its anti-windup acts on the shortfall from the unsaturated command), yaw/psi" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
     <ScalarVariable name="mode" valueReference="0" description="Control law: 1 = FTDSMC, 2 = PD" causality="parameter" variability="fixed" initial="exact">
       <Integer start="1" min="1" max="2"/>
     </ScalarVariable>
@@ -460,8 +475,11 @@
     <ScalarVariable name="pd_transpose_jacobian" valueReference="1" description="PD only: apply tau = J(eta)^T tau_PD instead of tau_PD. The paper applies the earth-frame tau_PD directly as a body-frame force, which diverges once yaw moves far from 0 (e.g. on a circle); true maps it into the body frame" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
-    <ScalarVariable name="anti_windup" valueReference="2" description="FTDSMC with saturation_enabled: condition the integral tau_s (eq. 18) on the saturated tau and integrate the surface integral (eq. 16) conditionally (docs/MODEL.md, Anti-windup)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="anti_windup" valueReference="2" description="FTDSMC with saturation_enabled or tau_applied_wired: condition the integral tau_s (eq. 18) on the tau actually applied (the saturated one, or tau_applied when wired) and integrate the surface integral (eq. 16) conditionally (docs/MODEL.md, Anti-windup)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_applied_wired" valueReference="3" description="The input tau_applied is connected (to the thrusters' tau_alloc): the FTDSMC anti-windup acts on its shortfall instead of on the saturation_enabled clamp. False: tau_applied is ignored" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -100,6 +100,7 @@ static DESCRIPTION: LazyLock<ModelDescription> = LazyLock::new(|| {
         "Connect by equal names: the outputs `eta[1..5]`, `eta_dot[1..5]` and `eta_ddot[1..5]` of `uuv_plant` to this FMU's inputs of the same names, and this FMU's output `tau[1..5]` to the plant's input `tau[1..5]`. Index 1..5 is surge/x, sway/y, heave/z, pitch/theta, yaw/psi.",
         "Step this FMU first in a Gauss-Seidel master: at each communication point set the plant's outputs here, read `tau` (a direct feedthrough of the inputs), set it on the plant, then step the plant and this FMU. The plant's `eta_ddot` is itself a direct feedthrough of its `tau`. A Jacobi (parallel) master such as OSP libcosim adds a one-step delay.",
         "With `reference` = 2 the inputs `eta_ref`, `eta_ref_dot` replace the paper's trajectory; a heading reference may be wrapped into (-pi, pi]: angular errors are wrapped.",
+        "With the thruster FMU `uuv_thrusters` between this FMU and the plant, connect this FMU's `tau` to its `tau_cmd` and its `tau_alloc[1..5]` (the force its allocation yields for that command, a direct feedthrough) to this FMU's input `tau_applied[1..5]`, and set the parameter `tau_applied_wired` = true (FMI cannot tell whether an input is connected). At each communication point set `tau_applied` after reading `tau` and before stepping this FMU. The FTDSMC's anti-windup (`anti_windup`) then acts on what the thrusters could not produce, with or without `saturation_enabled`. `tau` does not depend on `tau_applied` (only the step does), so wiring it makes no algebraic loop. With `tau_applied_wired` = false (the default) the input is ignored; PD always ignores it.",
     ])
     .doc_section("Sampled-controller semantics", &[
         "Both laws are sampled at the communication points: the outputs at a point are computed from the inputs at that point and the internal state; the step (fmi2DoStep, fmi3DoStep) advances the internal state (the FTDSMC filter, integrals and differentiator) over the step with those inputs held. The laws have a stability bound on the step h (docs/MODEL.md of the source repository); a longer step returns a warning status naming the bound.",
@@ -107,7 +108,7 @@ static DESCRIPTION: LazyLock<ModelDescription> = LazyLock::new(|| {
     .doc_section("Known limits", &[
         "- The paper's PD applies the earth-frame PD force directly as a body-frame force; it diverges once yaw moves far from 0. `pd_transpose_jacobian` = true maps it into the body frame.",
         "- The sampled PD is unstable above about 2 (Iy + Mq) / kd[4] = 3.6 ms with the default vehicle.",
-        "- tau is a generalized force: no thruster allocation; the optional saturation clamps tau per axis.",
+        "- tau is a generalized force: no thruster allocation; the optional saturation clamps tau per axis. What a thruster allocation cannot produce reaches the anti-windup only through `tau_applied`.",
         "- Configurations known to fail (for example K2 <= 1) are accepted with a warning when initialization mode is left.",
     ])
     .doc_section("Source and licence", &[uuv::PAPER, "Licence: MIT OR Apache-2.0 (the uuv-fmu developers)."])
@@ -150,12 +151,14 @@ static DESCRIPTION: LazyLock<ModelDescription> = LazyLock::new(|| {
     .real(RealVar::parameter("nominal.zb", vr::NOMINAL_ZB, "Controller's nominal centre of buoyancy z").unit("m").start(nominal.zb))
     .real_vector::<5>("tau_max", vr::TAU_MAX, positive("Per-axis saturation |tau| <= tau_max (when saturation_enabled)", force, 1000.0))
     .real_vector::<5>("levant_L", vr::LEVANT_L, positive("Lipschitz constant of Levant's differentiator (rho2_source = 3)", |i| axis_unit(i, "m/s3", "rad/s3"), lev.lipschitz[0]))
+    .real_vector::<5>("tau_applied", vr::TAU_APPLIED, input("Body-frame force/moment the actuators produced for this sample's tau (wire the thrusters' tau_alloc here; read only by the FTDSMC step and only when tau_applied_wired: its anti-windup acts on the shortfall from the unsaturated command)", force))
     .integer(IntegerVar::parameter("mode", vr::MODE, "Control law: 1 = FTDSMC, 2 = PD").start(MODE_FTDSMC).min(1).max(2))
     .integer(IntegerVar::parameter("reference", vr::REFERENCE, "Reference: 1 = the paper's trajectory (eq. 29), 2 = the external inputs eta_ref*").start(REFERENCE_PAPER).min(1).max(2))
     .integer(IntegerVar::parameter("rho2_source", vr::RHO2_SOURCE, "FTDSMC rho2 = e2_dot: 1 = backward difference, 2 = measured acceleration eta_ddot, 3 = Levant differentiator").start(1).min(1).max(3))
     .boolean(BooleanVar::parameter("saturation_enabled", vr::SATURATION_ENABLED, "Clamp tau per axis to +-tau_max").start(false))
     .boolean(BooleanVar::parameter("pd_transpose_jacobian", vr::PD_TRANSPOSE_JACOBIAN, "PD only: apply tau = J(eta)^T tau_PD instead of tau_PD. The paper applies the earth-frame tau_PD directly as a body-frame force, which diverges once yaw moves far from 0 (e.g. on a circle); true maps it into the body frame").start(false))
-    .boolean(BooleanVar::parameter("anti_windup", vr::ANTI_WINDUP, "FTDSMC with saturation_enabled: condition the integral tau_s (eq. 18) on the saturated tau and integrate the surface integral (eq. 16) conditionally (docs/MODEL.md, Anti-windup)").start(true))
+    .boolean(BooleanVar::parameter("anti_windup", vr::ANTI_WINDUP, "FTDSMC with saturation_enabled or tau_applied_wired: condition the integral tau_s (eq. 18) on the tau actually applied (the saturated one, or tau_applied when wired) and integrate the surface integral (eq. 16) conditionally (docs/MODEL.md, Anti-windup)").start(true))
+    .boolean(BooleanVar::parameter("tau_applied_wired", vr::TAU_APPLIED_WIRED, "The input tau_applied is connected (to the thrusters' tau_alloc): the FTDSMC anti-windup acts on its shortfall instead of on the saturation_enabled clamp. False: tau_applied is ignored").start(false))
     .build()
 });
 
@@ -184,6 +187,8 @@ pub struct ControllerFmuState {
     /// The law's communication-step bound (computed once: docs/MODEL.md, "Communication step
     /// bounds"); a longer step is taken with a warning.
     pub step_bound: StepBound,
+    /// The parameter `tau_applied_wired`: the step reads the input `tau_applied`.
+    pub tau_applied_wired: bool,
 }
 
 impl ControllerFmuState {
@@ -296,6 +301,7 @@ impl Model for UuvController {
             step_bound: controller.step_bound(&Self::nominal(values)),
             controller,
             reference,
+            tau_applied_wired: values.boolean(vr::TAU_APPLIED_WIRED),
         })
     }
 
@@ -345,9 +351,15 @@ impl Model for UuvController {
         h: f64,
     ) -> Result<(), StepError> {
         let (meas, reference) = st.inputs(values, t);
-        st.controller
-            .advance(&mut st.state, &meas, &reference, h)
-            .map_err(|e| StepError::Discard(format!("step from t = {} s: {e}", Num(t))))
+        let r = match (&st.controller, &mut st.state) {
+            // The applied force: only the FTDSMC's state update reads it, only when wired.
+            (Controller::Ftdsmc(c), ControllerState::Ftdsmc(s)) if st.tau_applied_wired => {
+                let applied = v5(values, vr::TAU_APPLIED);
+                c.advance_applied(s, &meas, &reference, h, Some(&applied))
+            }
+            _ => st.controller.advance(&mut st.state, &meas, &reference, h),
+        };
+        r.map_err(|e| StepError::Discard(format!("step from t = {} s: {e}", Num(t))))
     }
 }
 
@@ -357,6 +369,8 @@ fmi3_cs::export_fmi3_cs!(UuvController);
 #[cfg(test)]
 mod tests {
     use super::*;
+    use fmu_core::{Api, Failure, HostLog, Instance, MachineState, Status};
+    use std::ffi::{CStr, CString};
 
     #[test]
     fn committed_model_description_and_readme_tables_are_current() {
@@ -372,6 +386,145 @@ mod tests {
             &summary,
         )
         .unwrap();
+    }
+
+    /// The core's behaviour as the FMI 2.0 front end configures it (its `Api`), for driving
+    /// this FMU through `fmu_core::Instance` without the C ABI.
+    static FMI2: Api = Api {
+        version: "FMI 2.0",
+        exit_initialization_mode: "fmi2ExitInitializationMode",
+        do_step: "fmi2DoStep",
+        missing_experiment: None,
+        after_discard: MachineState::StepFailed,
+        state_magic: fmu_core::FMI2_MAGIC,
+        always_log_warnings: true,
+        vr_label: |_, _, vr| format!("vr {vr}"),
+    };
+
+    /// A host that drops the log: the calls' results carry the messages the tests check.
+    struct Quiet;
+
+    impl HostLog for Quiet {
+        fn log(&self, _: &CStr, _: Status, _: &CStr, _: &str) {}
+    }
+
+    /// An initialized instance: `mode`, `tau_applied_wired` = `wired`.
+    fn instance(mode: i32, wired: bool) -> Instance<UuvController> {
+        let name = CString::new("controller").unwrap();
+        let mut c = Instance::new(&FMI2, name, Box::new(Quiet), false, None);
+        let ok = |r: fmu_core::Res, what: &str| match r {
+            Ok(Status::Ok) => {}
+            Ok(s) => panic!("{what}: {s:?}"),
+            Err(Failure::Error(m) | Failure::Discard(m)) => panic!("{what}: {m}"),
+        };
+        ok(c.setup_experiment(0.0, None), "setup");
+        ok(c.enter_initialization_mode(), "enter init");
+        ok(c.set_integer(&[vr::MODE], &[mode]), "mode");
+        ok(c.set_boolean(&[vr::TAU_APPLIED_WIRED], &[wired]), "wired");
+        ok(c.exit_initialization_mode(), "exit init");
+        c
+    }
+
+    fn set(c: &mut Instance<UuvController>, first: u32, x: &[f64]) {
+        let vrs: Vec<u32> = (first..first + x.len() as u32).collect();
+        assert!(
+            matches!(c.set_real(&vrs, x), Ok(Status::Ok)),
+            "set vr {first}"
+        );
+    }
+
+    /// tau, e, s, eta_d.
+    fn outputs(c: &mut Instance<UuvController>) -> [f64; 20] {
+        let vrs: Vec<u32> = (vr::TAU..vr::TAU + 20).collect();
+        let mut out = [0.0; 20];
+        assert!(matches!(c.get_real(&vrs, &mut out), Ok(Status::Ok)));
+        out
+    }
+
+    fn bits(x: &[f64]) -> Vec<u64> {
+        x.iter().map(|x| x.to_bits()).collect()
+    }
+
+    #[test]
+    fn tau_applied_changes_no_output_and_no_state_unless_wired() {
+        // Unwired, any tau_applied is ignored; wired, it changes no output at its own
+        // communication point (no direct feedthrough), and one that meets the command changes
+        // nothing at all; a shortfall acts on the FTDSMC's later outputs only, never on PD's.
+        const H: f64 = 1e-3;
+        for mode in [MODE_FTDSMC, MODE_PD] {
+            let mut plain = instance(mode, false);
+            let mut ignored = instance(mode, false);
+            let mut met = instance(mode, true);
+            let mut short = instance(mode, true);
+            let mut diverged = false;
+            for k in 0..400 {
+                let t = k as f64 * H;
+                let inputs: Vec<f64> = (0..15)
+                    .map(|i| 0.3 * (t * (i + 1) as f64 + 0.1 * i as f64).sin())
+                    .collect();
+                let mut outs = Vec::new();
+                for c in [&mut plain, &mut ignored, &mut met, &mut short] {
+                    set(c, vr::ETA, &inputs);
+                    let out = outputs(c);
+                    let tau = &out[..5];
+                    let applied: Vec<f64> = if c.d.values.boolean(vr::TAU_APPLIED_WIRED) {
+                        let keep = if outs.len() == 2 { 1.0 } else { 0.5 };
+                        tau.iter().map(|x| keep * x).collect()
+                    } else {
+                        (0..5).map(|i| 1e4 * (k + i) as f64).collect()
+                    };
+                    set(c, vr::TAU_APPLIED, &applied);
+                    assert_eq!(bits(&outputs(c)), bits(&out), "mode {mode}, t = {t}");
+                    outs.push(out);
+                }
+                assert_eq!(
+                    bits(&outs[1]),
+                    bits(&outs[0]),
+                    "ignored, mode {mode}, t = {t}"
+                );
+                assert_eq!(bits(&outs[2]), bits(&outs[0]), "met, mode {mode}, t = {t}");
+                diverged |= bits(&outs[3]) != bits(&outs[0]);
+                for c in [&mut plain, &mut ignored, &mut met, &mut short] {
+                    assert!(matches!(c.do_step(t, H), Ok(Status::Ok)), "step, t = {t}");
+                }
+            }
+            assert_eq!(
+                diverged,
+                mode == MODE_FTDSMC,
+                "mode {mode}: shortfall acted"
+            );
+        }
+    }
+
+    #[test]
+    fn a_non_finite_tau_applied_while_wired_is_refused_naming_it() {
+        let mut c = instance(MODE_FTDSMC, true);
+        for k in 0..10 {
+            set(&mut c, vr::ETA, &[0.1; 5]);
+            outputs(&mut c);
+            assert!(matches!(c.do_step(k as f64 * 1e-3, 1e-3), Ok(Status::Ok)));
+        }
+        // The set refuses it, naming the variable, and stores nothing.
+        for bad in [f64::NAN, f64::INFINITY] {
+            match c.set_real(&[vr::TAU_APPLIED + 2], &[bad]) {
+                Err(Failure::Error(m)) => assert!(m.contains("`tau_applied[3]`"), "{m}"),
+                other => panic!("set tau_applied[3] = {bad}: {other:?}"),
+            }
+            assert_eq!(c.d.values.real(vr::TAU_APPLIED + 2), 0.0);
+        }
+        // A non-finite one that reaches the step anyway is a discard naming it, and the
+        // step changes nothing; unwired, the same value is never read.
+        let mut values = c.d.values.clone();
+        values.set_real(vr::TAU_APPLIED + 2, f64::NAN);
+        let mut state = c.d.model.clone().unwrap();
+        let before = format!("{state:?}");
+        match UuvController::do_step(&mut state, &values, 0.01, 1e-3) {
+            Err(StepError::Discard(m)) => assert!(m.contains("tau_applied"), "{m}"),
+            other => panic!("step with tau_applied[3] = NaN: {other:?}"),
+        }
+        assert_eq!(format!("{state:?}"), before);
+        state.tau_applied_wired = false;
+        assert!(UuvController::do_step(&mut state, &values, 0.01, 1e-3).is_ok());
     }
 
     #[test]

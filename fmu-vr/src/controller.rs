@@ -37,6 +37,7 @@ pub mod vr {
     pub const NOMINAL_ZB: u32 = 113;
     pub const TAU_MAX: u32 = 114;
     pub const LEVANT_L: u32 = 119;
+    pub const TAU_APPLIED: u32 = 124;
     /// Integer value references.
     pub const MODE: u32 = 0;
     pub const REFERENCE: u32 = 1;
@@ -45,6 +46,7 @@ pub mod vr {
     pub const SATURATION_ENABLED: u32 = 0;
     pub const PD_TRANSPOSE_JACOBIAN: u32 = 1;
     pub const ANTI_WINDUP: u32 = 2;
+    pub const TAU_APPLIED_WIRED: u32 = 3;
 }
 
 /// `mode` values.
@@ -55,4 +57,4 @@ pub const REFERENCE_PAPER: i32 = 1;
 pub const REFERENCE_EXTERNAL: i32 = 2;
 
 /// The number of Real value references (0 .. N_REALS): the first one that names no variable.
-pub const N_REALS: u32 = vr::LEVANT_L + 5;
+pub const N_REALS: u32 = vr::TAU_APPLIED + 5;

@@ -68,9 +68,23 @@ pub struct Ftdsmc {
     /// |tau_i| <= saturation_i when set.
     pub saturation: Option<Vector5>,
     /// Anti-windup of tau_s (eq. 18) and of the surface integral (eq. 16) while tau
-    /// saturates (docs/MODEL.md, "Anti-windup"); acts only when `saturation` is set.
+    /// saturates (docs/MODEL.md, "Anti-windup"): on the shortfall of the applied force that
+    /// [`Ftdsmc::advance_applied`] is given, otherwise on the clamp of `saturation` (and not
+    /// at all without one).
     pub anti_windup: bool,
 }
+
+/// The rounding tolerance of a reported shortfall, relative to the command: an axis whose
+/// applied force differs from the unsaturated command tau_c by at most
+/// `APPLIED_ROUNDING_RTOL * max(|tau_c|_inf, f64::MIN_POSITIVE)` counts as met
+/// ([`Ftdsmc::advance_applied`]). An allocator that meets its command tau returns `B u = tau`
+/// to rounding relative to `|tau|_inf` on every axis, not to `|tau_i|`: its products and sums
+/// mix the axes, so the error of a small entry scales with the largest one. The command it
+/// gets is tau_c or its clamp, no larger than `|tau_c|_inf`, so the bound scales with that.
+/// At 1e-9 it covers the rounding (about 1e-16 times the allocation's condition number) for
+/// any condition number up to 1e5 and stays far below any force an actuator can fail to
+/// produce. The floor keeps the bound positive for a zero command.
+pub const APPLIED_ROUNDING_RTOL: f64 = 1e-9;
 
 /// Internal state, advanced once per communication step.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -266,6 +280,31 @@ impl Ftdsmc {
         Ok(Some(delta))
     }
 
+    /// The earth-frame acceleration the actuators did not produce (nominal model, eq. 9):
+    /// delta = J M'^-1 (tau_applied - tau_c), with the unsaturated tau_c of eq. 17 at this
+    /// sample, after each body axis whose shortfall is within the rounding tolerance
+    /// ([`APPLIED_ROUNDING_RTOL`]) is set to zero; None when every axis is.
+    fn applied_deficit(
+        &self,
+        st: &FtdsmcState,
+        meas: &Measurement,
+        sig: &Signals,
+        tau_applied: &Vector5,
+    ) -> Result<Option<Vector5>, ModelError> {
+        let att = Attitude::new(&meas.eta)?;
+        let tau_c = self.commanded_tau(&att, st, meas, sig)?;
+        // Without a finite command the shortfall and its tolerance are undefined.
+        check_finite(&tau_c, "tau")?;
+        let tol = APPLIED_ROUNDING_RTOL * tau_c.amax().max(f64::MIN_POSITIVE);
+        let cut = (tau_applied - tau_c).map(|d| if d.abs() <= tol { 0.0 } else { d });
+        if cut.iter().all(|&d| d == 0.0) {
+            return Ok(None);
+        }
+        let delta = att.j_mul(&cut.component_div(self.nominal.m_diag()));
+        check_finite(&delta, "anti-windup deficit")?;
+        Ok(Some(delta))
+    }
+
     /// tau, e, s, eta_d at a sample.
     pub fn output(
         &self,
@@ -286,6 +325,7 @@ impl Ftdsmc {
 
     /// Advances the internal state from this sample over h (forward Euler for eqs. 16 and 18,
     /// the exact zero-order-hold update for the filter of eq. 12).
+    #[inline]
     pub fn advance(
         &self,
         st: &mut FtdsmcState,
@@ -293,7 +333,30 @@ impl Ftdsmc {
         reference: &ReferenceSample,
         h: f64,
     ) -> Result<(), ModelError> {
+        self.advance_applied(st, meas, reference, h, None)
+    }
+
+    /// [`Ftdsmc::advance`] told the generalized force the actuators actually produced for
+    /// this sample's command, `tau_applied` (body frame; `None`: not known, which is
+    /// [`Ftdsmc::advance`]). With it and `anti_windup`, the anti-windup acts on the real
+    /// shortfall, `delta = J M'^-1 (tau_applied - tau_c)` with the unsaturated tau_c of eq. 17,
+    /// instead of on the clamp of `saturation`, whether or not one is set; an axis short by no
+    /// more than rounding ([`APPLIED_ROUNDING_RTOL`]) counts as met, and with every axis met
+    /// the state advances exactly as without anti-windup. The output (eq. 17 and the clamp)
+    /// does not depend on it. A non-finite `tau_applied` is an error, also without
+    /// anti-windup; on any error the state is unchanged.
+    pub fn advance_applied(
+        &self,
+        st: &mut FtdsmcState,
+        meas: &Measurement,
+        reference: &ReferenceSample,
+        h: f64,
+        tau_applied: Option<&Vector5>,
+    ) -> Result<(), ModelError> {
         let g = &self.gains;
+        if let Some(applied) = tau_applied {
+            check_finite(applied, "tau_applied")?;
+        }
         // The state update needs the surface signals only, not tau (eq. 17): that is the
         // output's, which reports a non-finite F or tau.
         let sig = self.signals(st, meas, reference)?;
@@ -310,17 +373,18 @@ impl Ftdsmc {
             - g.k2.component_mul(&sig.s.map(sgn))
             - g.gamma.component_mul(&surface)
             - g.ks.component_mul(&sig.s);
-        // Anti-windup (docs/MODEL.md, "Anti-windup"), only while a saturation is set.
-        let deficit = if self.anti_windup {
-            self.saturation_deficit(st, meas, &sig)?
-        } else {
-            None
+        // Anti-windup (docs/MODEL.md, "Anti-windup"): on the reported shortfall when there is
+        // one, otherwise only while a saturation is set.
+        let deficit = match (self.anti_windup, tau_applied) {
+            (false, _) => None,
+            (true, Some(applied)) => self.applied_deficit(st, meas, &sig, applied)?,
+            (true, None) => self.saturation_deficit(st, meas, &sig)?,
         };
         let (tau_s, integral) = match deficit {
             None => (st.tau_s + tau_s_dot * h, st.integral + surface * h),
             Some(delta) => {
                 // Conditioning: eq. 18 restarts from the realizable tau_s + delta, the state
-                // for which eq. 17 commands exactly the saturated tau that was applied.
+                // for which eq. 17 commands exactly the tau that was applied.
                 let tau_s = st.tau_s + delta + tau_s_dot * h;
                 // Conditional integration of eq. 16: an axis whose acceleration is cut does
                 // not integrate in the direction that asks for still more of it.
@@ -525,6 +589,190 @@ mod tests {
             assert_eq!(a, b, "saturation {limit:?}");
         }
         assert!(Ftdsmc::paper_default().anti_windup);
+    }
+
+    /// Bit-for-bit equality of two states (`PartialEq` takes -0.0 for 0.0; `Debug` prints
+    /// every double so that it reads back to the same bits).
+    fn assert_same_bits(a: &FtdsmcState, b: &FtdsmcState, what: &str) {
+        assert_eq!(format!("{a:?}"), format!("{b:?}"), "{what}");
+    }
+
+    /// The unsaturated command tau_c of eq. 17 at this sample.
+    fn unsaturated(
+        c: &Ftdsmc,
+        st: &FtdsmcState,
+        meas: &Measurement,
+        r: &ReferenceSample,
+    ) -> Vector5 {
+        let sig = c.signals(st, meas, r).unwrap();
+        let att = Attitude::new(&meas.eta).unwrap();
+        c.commanded_tau(&att, st, meas, &sig).unwrap()
+    }
+
+    #[test]
+    fn applied_clamp_conditions_exactly_as_the_saturation_model() {
+        // Reported as the applied force, the clamp of the internal model gives its states to
+        // the bit, whether the controller clamps its own output or not.
+        let limit = Vector5::new(20.0, 20.0, 20.0, 5.0, 5.0);
+        let mut model = Ftdsmc::paper_default();
+        model.saturation = Some(limit);
+        let (start, meas0, _) = saturated_sample(&model);
+        let reference = PaperReference::default();
+        for own in [None, Some(limit)] {
+            let wired = Ftdsmc {
+                saturation: own,
+                ..model
+            };
+            let (mut a, mut b, mut meas) = (start, start, meas0);
+            let mut clamped = 0;
+            for k in 50..250 {
+                let r = reference.sample(k as f64 * 1e-3);
+                let tau_c = unsaturated(&wired, &b, &meas, &r);
+                let applied = saturate(&tau_c, &Some(limit));
+                clamped += usize::from(applied != tau_c);
+                model.advance(&mut a, &meas, &r, 1e-3).unwrap();
+                wired
+                    .advance_applied(&mut b, &meas, &r, 1e-3, Some(&applied))
+                    .unwrap();
+                assert_same_bits(&a, &b, &format!("step {k}, own saturation {own:?}"));
+                meas.eta += meas.eta_dot * 1e-3;
+            }
+            assert!(clamped > 100, "only {clamped} of 200 samples clamp");
+        }
+    }
+
+    #[test]
+    fn applied_command_met_to_rounding_leaves_the_state_as_unwired() {
+        // Nothing cut, or cut at rounding level (relative to the entry, and relative to the
+        // largest entry on every axis): the state evolves to the bit as without the input.
+        type Perturb = fn(&Vector5) -> Vector5;
+        let perturbations: [(&str, Perturb); 4] = [
+            ("exact", |t| *t),
+            ("1e-15 relative", |t| t * (1.0 + 1e-15)),
+            ("-3e-16 relative", |t| t * (1.0 - 3e-16)),
+            ("1e-14 of the largest", |t| {
+                let u = 1e-14 * t.amax();
+                t + Vector5::new(u, -u, u, -u, u)
+            }),
+        ];
+        let reference = PaperReference::default();
+        for limit in [None, Some(Vector5::repeat(1e6))] {
+            let mut c = Ftdsmc::paper_default();
+            c.saturation = limit;
+            let (start, meas0, _) = saturated_sample(&c);
+            for (what, perturb) in perturbations {
+                let (mut a, mut b, mut meas) = (start, start, meas0);
+                for k in 50..250 {
+                    let r = reference.sample(k as f64 * 1e-3);
+                    let applied = perturb(&unsaturated(&c, &b, &meas, &r));
+                    c.advance(&mut a, &meas, &r, 1e-3).unwrap();
+                    c.advance_applied(&mut b, &meas, &r, 1e-3, Some(&applied))
+                        .unwrap();
+                    assert_same_bits(&a, &b, &format!("{what}, step {k}, saturation {limit:?}"));
+                    meas.eta += meas.eta_dot * 1e-3;
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn applied_shortfall_on_one_axis_conditions_tau_s_and_freezes_that_integral_only() {
+        // Pitch falls short by 0.5 N.m: through J the earth-frame deficit is on pitch alone.
+        const PITCH: usize = 3;
+        let c = Ftdsmc::paper_default();
+        let (st, meas, r) = saturated_sample(&c);
+        let tau_c = unsaturated(&c, &st, &meas, &r);
+        let sig = c.signals(&st, &meas, &r).unwrap();
+        let surface = c.gains.lambda.component_mul(&sig.rho1) + sig.rho2;
+        assert!(surface[PITCH] != 0.0);
+        let mut unwired = st;
+        c.advance(&mut unwired, &meas, &r, 1e-3).unwrap();
+        // The cut in the direction of the surface integrand asks for more of what is cut.
+        for (sign, frozen) in [(1.0, true), (-1.0, false)] {
+            let mut applied = tau_c;
+            applied[PITCH] += sign * surface[PITCH].signum() * 0.5;
+            // h = 0 leaves the conditioning alone: the state commands the applied tau.
+            let mut conditioned = st;
+            c.advance_applied(&mut conditioned, &meas, &r, 0.0, Some(&applied))
+                .unwrap();
+            let tau_r = unsaturated(&c, &conditioned, &meas, &r);
+            for i in 0..5 {
+                let tol = 1e-12 * tau_c.amax();
+                assert!(
+                    (tau_r[i] - applied[i]).abs() <= tol,
+                    "axis {i}: realizable command {} vs applied {}",
+                    tau_r[i],
+                    applied[i]
+                );
+            }
+            let mut next = st;
+            c.advance_applied(&mut next, &meas, &r, 1e-3, Some(&applied))
+                .unwrap();
+            for i in 0..5 {
+                if i == PITCH {
+                    assert_ne!(next.tau_s[i], unwired.tau_s[i], "pitch tau_s conditioned");
+                    let expected = if frozen {
+                        st.integral[i]
+                    } else {
+                        unwired.integral[i]
+                    };
+                    assert_eq!(
+                        next.integral[i].to_bits(),
+                        expected.to_bits(),
+                        "pitch integral"
+                    );
+                } else {
+                    assert_eq!(
+                        next.tau_s[i].to_bits(),
+                        unwired.tau_s[i].to_bits(),
+                        "tau_s {i}"
+                    );
+                    assert_eq!(
+                        next.integral[i].to_bits(),
+                        unwired.integral[i].to_bits(),
+                        "integral {i}"
+                    );
+                }
+            }
+            assert_eq!(next.sigma_b, unwired.sigma_b);
+            assert_eq!(next.e2_prev, unwired.e2_prev);
+            // Without anti-windup the report changes nothing.
+            let plain = Ftdsmc {
+                anti_windup: false,
+                ..c
+            };
+            let (mut a, mut b) = (st, st);
+            plain.advance(&mut a, &meas, &r, 1e-3).unwrap();
+            plain
+                .advance_applied(&mut b, &meas, &r, 1e-3, Some(&applied))
+                .unwrap();
+            assert_same_bits(&a, &b, "anti_windup = false");
+        }
+    }
+
+    #[test]
+    fn applied_force_non_finite_is_an_error_that_changes_nothing() {
+        let c = Ftdsmc::paper_default();
+        let (st, meas, r) = saturated_sample(&c);
+        for anti_windup in [true, false] {
+            let c = Ftdsmc { anti_windup, ..c };
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                let mut applied = unsaturated(&c, &st, &meas, &r);
+                applied[2] = bad;
+                let mut next = st;
+                let e = c
+                    .advance_applied(&mut next, &meas, &r, 1e-3, Some(&applied))
+                    .unwrap_err();
+                assert_eq!(
+                    e,
+                    ModelError::NonFinite {
+                        quantity: "tau_applied"
+                    }
+                );
+                assert!(e.to_string().contains("tau_applied"), "{e}");
+                assert_same_bits(&next, &st, "after the error");
+            }
+        }
     }
 
     #[test]
