@@ -67,6 +67,10 @@ pub struct RunRequest {
     /// `eta_ddot_meas` (15 consecutive Reals) instead of the true `eta`..`eta_ddot`.
     #[serde(default)]
     pub measured: bool,
+    /// Wire the thruster FMU's `tau_alloc` to the controller's `tau_applied` (and set the
+    /// controller's `tau_applied_wired` = true); only with `thrusters_fmu`.
+    #[serde(default)]
+    pub tau_applied: bool,
 }
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -214,6 +218,11 @@ impl Worker {
                 "thruster parameters without thrusters_fmu: no thruster FMU to set them on".into(),
             ));
         }
+        if req.thrusters_fmu.is_none() && req.tau_applied {
+            return Err(failed(
+                "tau_applied without thrusters_fmu: no thruster FMU to take it from".into(),
+            ));
+        }
         if let Some(path) = &req.thrusters_fmu {
             self.open_thrusters(path)?;
         }
@@ -238,6 +247,10 @@ impl Worker {
                 "initialization",
             )?;
             set_parameters(inst, values, what)?;
+            if req.tau_applied && what == "controller" {
+                let wired = BTreeMap::from([("tau_applied_wired".to_owned(), true.into())]);
+                set_parameters(inst, &wired, what)?;
+            }
             call(inst, inst.exit_init(), what, "fmi2ExitInitializationMode")?;
         }
         let measured = if req.measured {
@@ -261,6 +274,9 @@ impl Worker {
             }
             Some(t) => {
                 let mut lp = lp.with_thrusters(t);
+                if req.tau_applied {
+                    lp = lp.with_tau_applied();
+                }
                 let r = fold(&mut lp, n, req.t_end);
                 let log = logs(&[&lp.plant, &lp.controller, lp.thrusters.as_ref().unwrap()]);
                 (r, lp.k, log, (lp.plant, lp.controller, lp.thrusters))

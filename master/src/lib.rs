@@ -118,6 +118,9 @@ const THRUSTERS_TAU_CMD: [u32; 5] = consecutive(thrusters::vr::TAU_CMD);
 /// roll_moment (consecutive from `tau`, vr 5..21), what the fmpy master records.
 pub const THRUSTER_OUTPUTS: usize = 16;
 const THRUSTERS_OUT: [u32; THRUSTER_OUTPUTS] = consecutive(thrusters::vr::TAU);
+/// Thruster output tau_alloc, wired to the controller's input tau_applied.
+const THRUSTERS_TAU_ALLOC: [u32; 5] = consecutive(thrusters::vr::TAU_ALLOC);
+const CONTROLLER_TAU_APPLIED: [u32; 5] = consecutive(controller::vr::TAU_APPLIED);
 
 fn v5(x: &[f64]) -> Vector5 {
     Vector5::from_column_slice(&x[..5])
@@ -214,6 +217,9 @@ pub struct ClosedLoop<P, C, T = NoThrusters> {
     meas: [f64; 15],
     /// The thruster outputs read at the last sample (with thrusters).
     thruster_out: [f64; THRUSTER_OUTPUTS],
+    /// Wire the thrusters' `tau_alloc` to the controller's `tau_applied` at every sample
+    /// ([`ClosedLoop::with_tau_applied`]).
+    tau_applied: bool,
 }
 
 impl<P: CsSlave, C: CsSlave> ClosedLoop<P, C> {
@@ -230,6 +236,7 @@ impl<P: CsSlave, C: CsSlave> ClosedLoop<P, C> {
             measured: None,
             meas: [0.0; 15],
             thruster_out: [0.0; THRUSTER_OUTPUTS],
+            tau_applied: false,
         }
     }
 
@@ -249,6 +256,7 @@ impl<P: CsSlave, C: CsSlave> ClosedLoop<P, C> {
             measured: self.measured,
             meas: self.meas,
             thruster_out: self.thruster_out,
+            tau_applied: self.tau_applied,
         }
     }
 }
@@ -271,6 +279,15 @@ impl<P: CsSlave, C: CsSlave, T: CsSlave> ClosedLoop<P, C, T> {
     /// of its true `eta`..`eta_ddot`. The samples still record the true plant outputs.
     pub fn with_measured(mut self, first: u32) -> Self {
         self.measured = Some(consecutive(first));
+        self
+    }
+
+    /// With thrusters: at every sample, after the command, the thrusters' `tau_alloc` (what
+    /// their allocation yields for it) goes to the controller's `tau_applied`, before the
+    /// controller steps. The controller must have been initialized with
+    /// `tau_applied_wired` = true for its anti-windup to use it.
+    pub fn with_tau_applied(mut self) -> Self {
+        self.tau_applied = true;
         self
     }
 
@@ -374,6 +391,19 @@ impl<P: CsSlave, C: CsSlave, T: CsSlave> ClosedLoop<P, C, T> {
                 "thrusters fmi2GetReal(tau, thrust, power, alpha, roll_moment)",
                 t,
             )?;
+            if self.tau_applied {
+                let mut applied = [0.0; 5];
+                check(
+                    thr.get_reals(&THRUSTERS_TAU_ALLOC, &mut applied),
+                    "thrusters fmi2GetReal(tau_alloc)",
+                    t,
+                )?;
+                check(
+                    self.controller.set_reals(&CONTROLLER_TAU_APPLIED, &applied),
+                    "controller fmi2SetReal(tau_applied)",
+                    t,
+                )?;
+            }
         }
         Ok(())
     }

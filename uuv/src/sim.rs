@@ -304,6 +304,9 @@ pub struct Metrics {
     pub late_rms: [f64; 5],
     /// max |e| over the same late window: the error left after the transient.
     pub late_max_abs_error: [f64; 5],
+    /// max |e| over the whole run: the largest excursion (e.g. the pitch a failure costs).
+    #[serde(default)]
+    pub max_abs_error: [f64; 5],
     /// The time after which |e| stays below [`SETTLING_BAND`] (None: never settles).
     pub settling_time: [Option<f64>; 5],
     /// max |tau|.
@@ -321,6 +324,7 @@ pub struct MetricsAccumulator {
     late_sum_sq: [f64; 5],
     late_n: usize,
     late_max: [f64; 5],
+    max_abs_error: [f64; 5],
     /// Time of the first sample after the last one outside the band; None while outside.
     settled_at: [Option<f64>; 5],
     max_abs_tau: [f64; 5],
@@ -335,6 +339,7 @@ impl MetricsAccumulator {
             late_sum_sq: [0.0; 5],
             late_n: 0,
             late_max: [0.0; 5],
+            max_abs_error: [0.0; 5],
             settled_at: [Some(0.0); 5],
             max_abs_tau: [0.0; 5],
             total_variation: [0.0; 5],
@@ -353,6 +358,7 @@ impl MetricsAccumulator {
                 self.late_sum_sq[i] += e * e;
                 self.late_max[i] = self.late_max[i].max(e.abs());
             }
+            self.max_abs_error[i] = self.max_abs_error[i].max(e.abs());
             if e.abs() >= SETTLING_BAND {
                 self.settled_at[i] = None;
             } else if self.settled_at[i].is_none() {
@@ -371,6 +377,7 @@ impl MetricsAccumulator {
         Metrics {
             late_rms: self.late_sum_sq.map(|x| (x / n).sqrt()),
             late_max_abs_error: self.late_max,
+            max_abs_error: self.max_abs_error,
             settling_time: self.settled_at,
             max_abs_tau: self.max_abs_tau,
             total_variation: self.total_variation,
