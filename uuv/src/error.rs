@@ -21,14 +21,20 @@ impl fmt::Display for Num {
 /// A state or input the model cannot represent. Returned instead of ever producing a NaN.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ModelError {
-    /// Pitch at (or numerically at) +-90 degrees: J(eta) of eq. 1 is singular there.
-    PitchSingular { theta: f64 },
+    /// Pitch at (or numerically at) +-90 degrees: J(eta) of eq. 1 is singular there. `limit`
+    /// is the bound of the pitch domain the check used, `crate::vehicle::PITCH_MAX`.
+    PitchSingular { theta: f64, limit: f64 },
     /// A non-finite value appeared in the named quantity.
     NonFinite { quantity: &'static str },
     /// A parameter outside its physical range.
     InvalidParameter { name: &'static str, value: f64 },
-    /// A communication step that would need more RK4 sub-steps than [`crate::plant::MAX_SUBSTEPS`].
-    TooManySubsteps { h: f64, max_step: f64 },
+    /// A communication step that would need more RK4 sub-steps than `max_substeps`, the
+    /// plant's bound `crate::plant::MAX_SUBSTEPS`.
+    TooManySubsteps {
+        h: f64,
+        max_step: f64,
+        max_substeps: u64,
+    },
     /// A body-frame velocity beyond the plant's validity bound `nu_max` (a run that blows up).
     SpeedLimit { axis: usize, value: f64, limit: f64 },
 }
@@ -36,19 +42,23 @@ pub enum ModelError {
 impl fmt::Display for ModelError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            ModelError::PitchSingular { theta } => write!(
+            ModelError::PitchSingular { theta, limit } => write!(
                 f,
                 "pitch theta = {} rad is outside |theta| <= {} (acos 1e-6, next to the +-pi/2 \
                  singularity of J(eta), eq. 1)",
                 Num(*theta),
-                crate::vehicle::PITCH_MAX
+                limit
             ),
-            ModelError::TooManySubsteps { h, max_step } => write!(
+            ModelError::TooManySubsteps {
+                h,
+                max_step,
+                max_substeps,
+            } => write!(
                 f,
                 "a communication step of {} s needs more than {} RK4 sub-steps of max_step = \
                  {} s: take shorter steps or a larger max_step",
                 Num(*h),
-                crate::plant::MAX_SUBSTEPS,
+                max_substeps,
                 Num(*max_step)
             ),
             ModelError::SpeedLimit { axis, value, limit } => write!(

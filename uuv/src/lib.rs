@@ -10,7 +10,29 @@
 //! - `tau = [X, Y, Z, M, N]`: body-frame generalized force [N, N, N, N.m, N.m].
 //!
 //! Everything is fixed-size ([`Vector5`], [`Matrix5`]): no heap allocation in a step.
+//!
+//! ## Module layers
+//!
+//! The modules are layered, bottom first: each imports (`use crate::...`, `crate::...` paths,
+//! `super::...`) only from the modules before it in this list and from the crate root's own
+//! items ([`Vector5`], [`Matrix5`], [`DOF_NAMES`], [`AXIS_LABELS`], [`axis_unit`], [`PAPER`]),
+//! so there are no import circles. A shared fact lives in the lowest module that owns it, and
+//! an error carries the limit its message quotes. `uuv/tests/layering.rs` reads the sources
+//! and fails on an import from a module later in the list.
+//!
+//! 1. [`math`]: the libm wrappers every model calls;
+//! 2. [`trig`]: sin/cos by angle addition;
+//! 3. [`angle`]: angles wrapped into (-pi, pi];
+//! 4. [`error`]: [`ModelError`] and the finiteness check;
+//! 5. [`vehicle`]: kinematics and kinetics (eqs. 1-2), the pitch domain;
+//! 6. [`scenario`]: the paper's reference trajectory and disturbance;
+//! 7. [`plant`]: the vehicle under the disturbance, integrated with RK4;
+//! 8. [`control`]: the FTDSMC and PD controllers and their step bounds;
+//! 9. [`noise`]: the optional current and measurement noise;
+//! 10. [`thrusters`]: the thruster allocation and dynamics;
+//! 11. [`sim`]: the closed loop of plant and controller.
 
+pub mod angle;
 pub mod control;
 pub mod error;
 pub mod math;

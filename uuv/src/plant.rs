@@ -163,6 +163,7 @@ impl Plant {
             return Err(ModelError::TooManySubsteps {
                 h,
                 max_step: self.max_step,
+                max_substeps: MAX_SUBSTEPS,
             });
         }
         Ok(n as u64)
@@ -553,6 +554,12 @@ mod tests {
         let mut x = PlantState::default();
         let err = p.step(&mut x, 0.0, 2e-3, &Vector5::zeros()).unwrap_err();
         assert!(matches!(err, ModelError::TooManySubsteps { .. }));
+        // The message quotes the bound, MAX_SUBSTEPS.
+        assert_eq!(
+            err.to_string(),
+            "a communication step of 0.002 s needs more than 1000000 RK4 sub-steps of \
+             max_step = 1e-300 s: take shorter steps or a larger max_step"
+        );
         assert_eq!(x, PlantState::default());
         // The largest allowed count still runs (checked on the count, not by running it).
         let config = PlantConfig {

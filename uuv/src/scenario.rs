@@ -132,7 +132,7 @@ impl Circle {
         let (r, w) = (self.r, self.w);
         let (s, c) = sin_cos(w * t);
         let psi = if self.wrapped {
-            crate::control::wrap_angle(w * t)
+            crate::angle::wrap_angle(w * t)
         } else {
             w * t
         };

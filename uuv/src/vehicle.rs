@@ -271,7 +271,10 @@ fn check_pitch(theta: f64) -> Result<(f64, f64), ModelError> {
         return Err(ModelError::NonFinite { quantity: "theta" });
     }
     if theta.abs() > PITCH_MAX {
-        return Err(ModelError::PitchSingular { theta });
+        return Err(ModelError::PitchSingular {
+            theta,
+            limit: PITCH_MAX,
+        });
     }
     Ok(sin_cos(theta))
 }
@@ -617,6 +620,12 @@ mod tests {
             j_matrix(&eta),
             Err(ModelError::PitchSingular { .. })
         ));
+        // The message quotes the bound of the pitch domain, PITCH_MAX.
+        assert_eq!(
+            j_matrix(&eta).unwrap_err().to_string(),
+            "pitch theta = 2 rad is outside |theta| <= 1.5707953267948966 (acos 1e-6, next to \
+             the +-pi/2 singularity of J(eta), eq. 1)"
+        );
     }
 
     #[test]
