@@ -504,7 +504,9 @@ def test_a_campaign_with_every_new_axis_records_and_analyses_them(issue16):
     t = _table(out)
     assert all(k in t[0] for k in (*NEW_AXES, "max_abs_thrust", "energy", "min_alpha"))
     ok = [r for r in t if r["outcome"] == "ok"]
-    assert ok and all(math.isfinite(r["energy"]) and r["energy"] > 0 and 0 < r["min_alpha"] <= 1 for r in ok)
+    # alpha: the share of a command produced in its direction; the prioritized allocation (the
+    # thruster FMU's default) may keep none of it
+    assert ok and all(math.isfinite(r["energy"]) and r["energy"] > 0 and 0 <= r["min_alpha"] <= 1 for r in ok)
     assert all(math.isnan(r["energy"]) for r in t if r["outcome"] != "ok")
     for r in t:
         if r["outcome"] == "discarded":      # capsized
@@ -782,17 +784,24 @@ def test_a_campaign_with_the_allocation_and_the_failure_time_records_them(tmp_pa
 
 
 def test_a_campaign_with_tau_applied_runs_through_the_worker(tmp_path):
-    # The thrusters' tau into the controller's tau_applied (the default with the thruster FMU):
-    # the worker takes the request, and the runs differ from the same campaign without it only
-    # through the controller's input.
+    # The thrusters' tau_alloc into the controller's tau_applied (the default with the thruster
+    # FMU), thruster 3 failed: the worker takes the request; FTDSMC's anti-windup acts on the
+    # shortfall, so its runs differ from those without it, and PD, which does not read the
+    # input, runs bit for bit as without it.
     base = Config(samples=2, t_end=4.0, chunk=4, curve=cfg.Curve(samples=0), disturbance_curve=NO_DC,
                   optional=cfg.OptionalAxes(failed_thruster=(3,)))
     s, on = _campaign(tmp_path / "on", base, workers=1)
     assert s.complete
     a = _table(on)
-    assert all(r["outcome"] in ("ok", "discarded") for r in a), [r["message"] for r in a]
+    assert all(r["outcome"] == "ok" for r in a), [r["message"] for r in a]
     assert "tau_applied" in (on / "report.md").read_text()
     _, off = _campaign(tmp_path / "off", base.with_(optional={"failed_thruster": [3], "tau_applied": False}),
                        workers=1)
     b = _table(off)
     assert [(r["sample_id"], r["controller"]) for r in a] == [(r["sample_id"], r["controller"]) for r in b]
+    for x, y in zip(a, b, strict=True):
+        metrics = [k for k in x if k.startswith(("late_rms_", "max_abs_tau_", "total_variation_"))]
+        if x["controller"] == "pd":
+            assert all(repr(x[k]) == repr(y[k]) for k in metrics)
+        else:
+            assert any(x[k] != y[k] for k in metrics)
