@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="uuv_thrusters" guid="{d81fb323-ff75-50c7-9bf7-dc4b12e9b0be}" description="Thrusters of a 5-DOF UUV (BlueROV2 Heavy by default): allocation of the commanded generalized force with the roll moment at zero, T200 limits with direct allocation, failures, dead band, first-order lag and electrical power" author="uuv-fmu" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="uuv_thrusters" guid="{2a03bc98-c7b6-5321-b131-aac3977225b2}" description="Thrusters of a 5-DOF UUV (BlueROV2 Heavy by default): allocation of the commanded generalized force with the roll moment at zero, T200 limits with prioritized or direct allocation, failures during a run, dead band, first-order lag and electrical power" author="uuv-fmu" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="uuv_thrusters" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -202,19 +202,19 @@
     <ScalarVariable name="allocation" valueReference="2" description="Where the limits bind: 1 = direct (the command scaled down in its direction), 2 = prioritized (the components met in the order of priority)" causality="parameter" variability="fixed" initial="exact">
       <Integer start="2" min="1" max="2"/>
     </ScalarVariable>
-    <ScalarVariable name="priority_surge" valueReference="3" description="Priority rank of the surge/x component in prioritized allocation (1 = met first; the five ranks are 1..5, each once)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="priority_surge" valueReference="3" description="Priority rank of the surge/x component in prioritized allocation (1 = met first; equal ranks in the order surge, sway, heave, pitch, yaw)" causality="parameter" variability="fixed" initial="exact">
       <Integer start="4" min="1" max="5"/>
     </ScalarVariable>
-    <ScalarVariable name="priority_sway" valueReference="4" description="Priority rank of the sway/y component in prioritized allocation (1 = met first; the five ranks are 1..5, each once)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="priority_sway" valueReference="4" description="Priority rank of the sway/y component in prioritized allocation (1 = met first; equal ranks in the order surge, sway, heave, pitch, yaw)" causality="parameter" variability="fixed" initial="exact">
       <Integer start="5" min="1" max="5"/>
     </ScalarVariable>
-    <ScalarVariable name="priority_heave" valueReference="5" description="Priority rank of the heave/z component in prioritized allocation (1 = met first; the five ranks are 1..5, each once)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="priority_heave" valueReference="5" description="Priority rank of the heave/z component in prioritized allocation (1 = met first; equal ranks in the order surge, sway, heave, pitch, yaw)" causality="parameter" variability="fixed" initial="exact">
       <Integer start="2" min="1" max="5"/>
     </ScalarVariable>
-    <ScalarVariable name="priority_pitch" valueReference="6" description="Priority rank of the pitch/theta component in prioritized allocation (1 = met first; the five ranks are 1..5, each once)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="priority_pitch" valueReference="6" description="Priority rank of the pitch/theta component in prioritized allocation (1 = met first; equal ranks in the order surge, sway, heave, pitch, yaw)" causality="parameter" variability="fixed" initial="exact">
       <Integer start="1" min="1" max="5"/>
     </ScalarVariable>
-    <ScalarVariable name="priority_yaw" valueReference="7" description="Priority rank of the yaw/psi component in prioritized allocation (1 = met first; the five ranks are 1..5, each once)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="priority_yaw" valueReference="7" description="Priority rank of the yaw/psi component in prioritized allocation (1 = met first; equal ranks in the order surge, sway, heave, pitch, yaw)" causality="parameter" variability="fixed" initial="exact">
       <Integer start="3" min="1" max="5"/>
     </ScalarVariable>
   </ModelVariables>

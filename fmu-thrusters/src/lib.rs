@@ -53,7 +53,7 @@ static DESCRIPTION: LazyLock<ModelDescription> = LazyLock::new(|| {
             PRIORITY_NAMES[i],
             vr::PRIORITY + i as u32,
             &format!(
-                "Priority rank of the {} component in prioritized allocation (1 = met first; the five ranks are 1..5, each once)",
+                "Priority rank of the {} component in prioritized allocation (1 = met first; equal ranks in the order surge, sway, heave, pitch, yaw)",
                 AXIS_LABELS[i]
             ),
         )
@@ -72,8 +72,8 @@ static DESCRIPTION: LazyLock<ModelDescription> = LazyLock::new(|| {
     ModelDescription::builder(
         uuv_fmu_vr::thrusters::ID,
         "Thrusters of a 5-DOF UUV (BlueROV2 Heavy by default): allocation of the commanded \
-         generalized force with the roll moment at zero, T200 limits with direct allocation, \
-         failures, dead band, first-order lag and electrical power",
+         generalized force with the roll moment at zero, T200 limits with prioritized or direct \
+         allocation, failures during a run, dead band, first-order lag and electrical power",
     )
     .model_name(uuv_fmu_vr::thrusters::ID)
     .author("uuv-fmu")
@@ -82,15 +82,16 @@ static DESCRIPTION: LazyLock<ModelDescription> = LazyLock::new(|| {
     .default_experiment(0.0, 100.0, 0.001)
     .doc_section("Wiring it between a controller and a plant", &[
         "Connect the controller's output `tau[1..5]` to this FMU's input `tau_cmd[1..5]`, and this FMU's output `tau[1..5]` to the plant's input `tau[1..5]`. Index 1..5 is surge/x, sway/y, heave/z, pitch/theta, yaw/psi.",
-        "Step the controller first in a Gauss-Seidel master: at each communication point read the controller's `tau`, set it here as `tau_cmd`, read this FMU's `tau` and set it on the plant, then step the plant, the controller and this FMU.",
-        "The outputs at a communication point are those of the actual thrusts at that point (no direct feedthrough): the command set at t_k is allocated and held over the step, and the thrusts follow it with the first-order lag `tau_lag` (with `tau_lag` = 0 they reach it at t_k + h). So the thrusters add a one-step delay to the loop, as an actuator does in a sampled system.",
+        "Step the controller first in a Gauss-Seidel master: at each communication point read the controller's `tau`, set it here as `tau_cmd`, read this FMU's `tau` and set it on the plant (and its `tau_alloc` on the controller's `tau_applied`), then step the plant, the controller and this FMU.",
+        "The outputs at a communication point except `tau_alloc` are those of the actual thrusts at that point (no direct feedthrough): the command set at t_k is allocated and held over the step, and the thrusts follow it with the first-order lag `tau_lag` (with `tau_lag` = 0 they reach it at t_k + h). So the thrusters add a one-step delay to the loop, as an actuator does in a sampled system.",
     ])
     .doc_section("What happens at a communication step", &[
-        "The command [X, Y, Z, M, N] with the roll moment K = 0 is allocated by the weighted pseudo-inverse of the thrust configuration matrix. When that violates a limit (-reverse_max <= thrust <= forward_max), the command is scaled down in its direction to the largest fraction `alpha` the healthy thrusters can produce (direct allocation, Durham 1993), using the null space of the matrix before cutting. Thrusts below `dead_band` are dropped; each thrust then follows its command with the exact solution of the first-order lag over the step.",
-        "`thruster_failed` = k (1..8) makes thruster k produce nothing; the others take over where they can (`alpha` < 1 where they cannot). `power` is the electrical power of the actual thrusts, P = c |T|^1.5 fitted to Blue Robotics' T200 data at 16 V.",
+        "The command [X, Y, Z, M, N] with the roll moment K = 0 is allocated by the weighted pseudo-inverse of the thrust configuration matrix. When that violates a limit (-reverse_max <= thrust <= forward_max), `allocation` decides: 2 (prioritized, the default) meets the components one by one in the order of `priority_surge` .. `priority_yaw` (by default pitch, heave, yaw, surge, sway), each as closely as the limits allow without giving up an earlier one, the roll moment held at 0 (an exact lexicographic program); 1 (direct) scales the whole command down in its direction to the largest fraction the healthy thrusters can produce (Durham 1993). Thrusts below `dead_band` are dropped; each thrust then follows its command with the exact solution of the first-order lag over the step.",
+        "`thruster_failed` = k (1..8) makes thruster k produce nothing from `failure_time` on (default 0: from the start). The allocation learns of it `detection_delay` seconds later (default 0); until then it still counts on the dead thruster. `power` is the electrical power of the actual thrusts, P = c |T|^1.5 fitted to Blue Robotics' T200 data at 16 V.",
+        "`tau_alloc` is a direct feedthrough of `tau_cmd`: the force the thrusts settle at for this command (the allocation after the limits, the dead band and a failure). Wire it to the controller's `tau_applied` (and set the controller's `tau_applied_wired` = true) so that the FTDSMC's anti-windup acts on what the thrusters really cannot give; set it there before the controller's step.",
     ])
     .doc_section("Known limits", &[
-        "- Direct allocation keeps the command's direction: when a limit is reached the whole command shrinks, attitude moments included. There is no priority for attitude, so a saturating translation command can cost pitch control. With FTDSMC in the paper scenario, a failed thruster 3, 5 or 6 capsizes the vehicle in pitch within a few seconds; 1, 2, 4, 7 and 8 are survived.",
+        "- With direct allocation, a saturating command shrinks in every component, pitch included: with FTDSMC in the paper scenario a failed thruster 3, 5 or 6 capsizes the vehicle. Use prioritized allocation (the default) and wire `tau_alloc` to the controller's `tau_applied`: then FTDSMC survives every single failure of the BlueROV2 Heavy (docs/MODEL.md, \"What the thrusters can hold\", of the source repository).",
         "- Thrust is a first-order lag of the command; there is no propeller speed state, no thruster-hull interaction and no dependence on the vehicle's speed.",
         "- The roll moment is commanded to zero; roll itself is not modelled by the plant.",
     ])
@@ -210,14 +211,10 @@ impl UuvThrusters {
         let mut priority = [0u8; 5];
         for (i, p) in priority.iter_mut().enumerate() {
             let rank = values.integer(vr::PRIORITY + i as u32);
-            let seen = (0..i as u32).any(|j| values.integer(vr::PRIORITY + j) == rank);
-            if !(1..=5).contains(&rank) || seen {
-                return Err(format!(
-                    "{} = {rank}: the five priority ranks must be 1..5, each once",
-                    PRIORITY_NAMES[i]
-                ));
-            }
-            *p = rank as u8;
+            *p = u8::try_from(rank)
+                .ok()
+                .filter(|r| (1..=5).contains(r))
+                .ok_or_else(|| format!("{} = {rank}: expected 1..5", PRIORITY_NAMES[i]))?;
         }
         Ok(ThrusterConfig {
             layout,

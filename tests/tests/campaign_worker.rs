@@ -260,10 +260,10 @@ fn kept_thruster_instances_give_first_run_bits_after_discards_and_refusals() {
     same_bits(&w.run(&a), &first);
     same_bits(&w.run(&plain), &plain_first);
 
-    // Thruster 5 failed: FTDSMC capsizes in pitch (README, "With thrusters").
+    // Thruster 5 failed and direct allocation: FTDSMC capsizes in pitch (README, "Failures").
     let capsize = with_thrusters(
         request("c", 10.0, json!({}), json!({"mode": 1})),
-        json!({"thruster_failed": 5}),
+        json!({"thruster_failed": 5, "allocation": 1}),
     );
     let r = w.run(&capsize);
     assert_eq!(r.outcome, Outcome::Discarded, "{r:?}");

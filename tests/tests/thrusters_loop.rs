@@ -15,7 +15,7 @@ use uuv::control::{ControlOutput, Controller, ControllerState, Ftdsmc, Measureme
 use uuv::plant::{Plant, PlantOutputs, PlantState, Start};
 use uuv::scenario::PaperReference;
 use uuv::sim::{Sample, SimConfig};
-use uuv::thrusters::{ThrusterConfig, ThrusterOutputs, Thrusters};
+use uuv::thrusters::{AllocationMethod, ThrusterConfig, ThrusterOutputs, Thrusters};
 use uuv_fmu_tests::fmi3::{Fmu3, Instance3, VarType, paper_instances3};
 use uuv_fmu_tests::{
     ClosedLoop, Coupling, CsSlave, DISCARD, Fmu, Instance, Packaged, Status, controller, diff_runs,
@@ -36,6 +36,8 @@ struct Case {
     coupling: Coupling,
     /// `thruster_failed` (0: none).
     failed: i32,
+    /// `allocation` (the thruster FMU's 1 direct, 2 prioritized).
+    allocation: i32,
     tau_lag: f64,
     /// The plant's constant current, earth frame [m/s].
     current: [f64; 3],
@@ -46,6 +48,7 @@ const BASE: Case = Case {
     mode: controller::MODE_FTDSMC,
     coupling: Coupling::GaussSeidel,
     failed: 0,
+    allocation: thrusters::ALLOCATION_PRIORITIZED,
     tau_lag: 0.05,
     current: [0.0; 3],
     t_end: 20.0,
@@ -123,6 +126,10 @@ fn instances(fmus: &(Fmu, Fmu, Fmu), case: &Case) -> (Instance, Instance, Instan
         t.set_real(&[thrusters::vr::TAU_LAG], &[case.tau_lag]),
         "tau_lag",
     );
+    t.expect_ok(
+        t.set_integer(&[thrusters::vr::ALLOCATION], &[case.allocation]),
+        "allocation",
+    );
     t.expect_ok(t.exit_init(), "thrusters exit init");
     (p, c, t)
 }
@@ -176,6 +183,10 @@ impl Reference {
         config.plant.current = case.current;
         let mut tc = ThrusterConfig {
             tau_lag: case.tau_lag,
+            allocation: match case.allocation {
+                thrusters::ALLOCATION_DIRECT => AllocationMethod::Direct,
+                _ => AllocationMethod::Prioritized,
+            },
             ..ThrusterConfig::default()
         };
         if case.failed > 0 {
@@ -378,12 +389,14 @@ fn the_three_fmu_loop_gives_the_plain_rust_references_bits() {
 
 #[test]
 fn a_capsizing_failure_ends_at_the_references_step() {
-    // With thruster 5 failed, FTDSMC in the paper scenario capsizes in pitch within seconds
-    // (README, "With thrusters"): the plant discards the same step the library refuses.
+    // With thruster 5 failed and direct allocation, FTDSMC in the paper scenario capsizes in
+    // pitch within seconds (README, "Failures"): the plant discards the same step the library
+    // refuses.
     let fmus = fmus();
     for coupling in [Coupling::GaussSeidel, Coupling::Jacobi] {
         let case = Case {
             failed: 5,
+            allocation: thrusters::ALLOCATION_DIRECT,
             coupling,
             t_end: 10.0,
             ..BASE

@@ -101,8 +101,8 @@ pub struct ThrusterConfig {
     pub detection_delay: f64,
     /// What the allocation does where the limits bind.
     pub allocation: AllocationMethod,
-    /// Priority ranks of X, Y, Z, M, N for [`AllocationMethod::Prioritized`]: a permutation of
-    /// 1..5, rank 1 met first.
+    /// Priority ranks of X, Y, Z, M, N for [`AllocationMethod::Prioritized`], each in 1..5:
+    /// rank 1 is met first, equal ranks in the order X, Y, Z, M, N.
     pub priority: [u8; 5],
     /// Allocated thrusts with |u_k| below this are not applied [N] (>= 0).
     pub dead_band: f64,
@@ -217,7 +217,7 @@ impl ThrusterConfig {
                 value: self.detection_delay,
             });
         }
-        // The ranks are a permutation of 1..5: each of them once.
+        // Each rank in 1..5; equal ranks are allowed (see `priority_rows`).
         const PRIORITY: [&str; 5] = [
             "priority[1]",
             "priority[2]",
@@ -226,8 +226,7 @@ impl ThrusterConfig {
             "priority[5]",
         ];
         for (i, &rank) in self.priority.iter().enumerate() {
-            let repeated = self.priority[..i].contains(&rank);
-            if !(1..=5).contains(&rank) || repeated {
+            if !(1..=5).contains(&rank) {
                 return Err(ModelError::InvalidParameter {
                     name: PRIORITY[i],
                     value: f64::from(rank),
@@ -238,13 +237,13 @@ impl ThrusterConfig {
     }
 
     /// The rows of B (X, Y, Z, K, M, N = 0..6) of the five commanded components in the order
-    /// of [`ThrusterConfig::priority`], first the one met first.
+    /// of [`ThrusterConfig::priority`], first the one met first; equal ranks in the order X,
+    /// Y, Z, M, N.
     pub fn priority_rows(&self) -> [usize; 5] {
-        let mut rows = [0; 5];
-        for (axis, &rank) in self.priority.iter().enumerate() {
-            rows[usize::from(rank - 1)] = AXIS_ROWS[axis];
-        }
-        rows
+        let mut axes = [0, 1, 2, 3, 4];
+        // A stable sort: ties keep the axis order.
+        axes.sort_by_key(|&a| self.priority[a]);
+        axes.map(|a| AXIS_ROWS[a])
     }
 }
 
@@ -290,9 +289,6 @@ mod tests {
         c.priority = [1, 2, 3, 4, 6];
         check(c, "priority[5]");
         let mut c = d();
-        c.priority = [2, 1, 2, 4, 5];
-        check(c, "priority[3]");
-        let mut c = d();
         c.priority = [0, 1, 2, 3, 4];
         check(c, "priority[1]");
     }
@@ -307,5 +303,11 @@ mod tests {
             ..d
         };
         assert_eq!(c.priority_rows(), [0, 1, 2, 4, 5]);
+        // Ties in the axis order: M and Z first, then X, Y, N.
+        let c = ThrusterConfig {
+            priority: [2, 2, 1, 1, 2],
+            ..d
+        };
+        assert_eq!(c.priority_rows(), [2, 4, 0, 1, 5]);
     }
 }
