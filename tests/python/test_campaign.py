@@ -783,6 +783,27 @@ def test_a_campaign_with_the_allocation_and_the_failure_time_records_them(tmp_pa
     assert "allocation" not in {d.name for d in drivers(t, header[4:], "ftdsmc")}
 
 
+def test_the_failure_time_and_the_allocation_change_the_runs(tmp_path):
+    # One value per range or list: the same vehicles, thruster 3 failed from 0 s or from 3.5 s,
+    # with the direct or the prioritized allocation. FTDSMC, tau_applied off.
+    def table(name: str, failure_time: float, allocation: int) -> list[dict]:
+        optional = cfg.OptionalAxes(failed_thruster=(3,), failure_time=(failure_time, failure_time),
+                                    allocation=(allocation,), tau_applied=False)
+        config = Config(samples=2, t_end=4.0, chunk=2, controllers=("ftdsmc",), curve=cfg.Curve(samples=0),
+                        disturbance_curve=NO_DC, optional=optional)
+        s, out = _campaign(tmp_path / name, config, workers=1)
+        assert s.complete
+        return _table(out)
+
+    early, late, prioritized = table("early", 0.0, 1), table("late", 3.5, 1), table("prioritized", 0.0, 2)
+    vehicle = [{k: v for k, v in r.items() if k in ("m", "W", "B", "disturbance_phase")} for r in early]
+    assert vehicle == [{k: v for k, v in r.items() if k in vehicle[0]} for r in late]
+    for a, b, c in zip(early, late, prioritized, strict=True):
+        assert (a["failure_time"], b["failure_time"], c["allocation"]) == (0.0, 3.5, 2.0)
+        metrics = [k for k in a if k.startswith(("late_rms_", "max_abs_tau_", "total_variation_"))]
+        assert any(a[k] != b[k] for k in metrics) and any(a[k] != c[k] for k in metrics)
+
+
 def test_a_campaign_with_tau_applied_runs_through_the_worker(tmp_path):
     # The thrusters' tau_alloc into the controller's tau_applied (the default with the thruster
     # FMU), thruster 3 failed: the worker takes the request; FTDSMC's anti-windup acts on the
