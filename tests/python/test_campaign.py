@@ -595,10 +595,14 @@ def test_the_fmpy_master_gives_the_rust_masters_table_with_the_new_axes(tmp_path
 
 
 @pytest.mark.parametrize("path", sorted((REPO / "docs" / "campaigns").glob("*.toml")), ids=lambda p: p.name)
-def test_the_documented_campaign_files_are_valid_configurations(path):
-    """docs/campaigns/*.toml, which the README runs, load without a ConfigError."""
+def test_the_documented_campaign_files_are_valid_configurations(path, plant_fmu):
+    """docs/campaigns/*.toml, which the README runs, load without a ConfigError, and have the
+    number of runs their comment states."""
     c = cfg.load(path)
     assert c.samples > 0
+    stated = re.search(r"^#.*?(\d[\d,]*) runs", path.read_text(), re.M)
+    if stated:
+        assert len(make_samples(c, plant_fmu)) * len(c.controllers) == int(stated.group(1).replace(",", ""))
 
 
 # ----------------------------------------------------------------------- the disturbance curve
