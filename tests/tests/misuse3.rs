@@ -132,6 +132,7 @@ mod vr {
     pub const T_TAU_LAG: u32 = f(t::vr::TAU_LAG);
     pub const T_POWER_FORWARD: u32 = f(t::vr::POWER_FORWARD);
     pub const T_POWER_REVERSE: u32 = f(t::vr::POWER_REVERSE);
+    pub const T_TAU_ALLOC: u32 = f(t::vr::TAU_ALLOC);
     pub const T_LAYOUT: u32 = i(t::vr::LAYOUT);
     pub const T_FAILED: u32 = i(t::vr::THRUSTER_FAILED);
     /// The first value reference of each type's block.

@@ -15,9 +15,9 @@ fn real(name: &str, vr: u32) -> String {
 /// Every value but the outputs (the input `tau_cmd`, the parameters), as bits: what can be
 /// read where the outputs cannot be computed.
 fn settable(f: &Fmu, i: &Instance) -> Vec<u64> {
-    let (nr, ni, _) = counts(f);
+    let (_, ni, _) = counts(f);
     let vrs: Vec<u32> = (vr::TAU_CMD..vr::TAU_CMD + 5)
-        .chain(vr::FORWARD_MAX..nr as u32)
+        .chain(vr::FORWARD_MAX..vr::TAU_ALLOC)
         .collect();
     let mut r = vec![0.0; vrs.len()];
     i.expect_ok(
@@ -470,7 +470,8 @@ pub(crate) fn cases() -> Vec<Case> {
                 let o = outputs(i);
                 assert!(o.iter().all(|x| x.is_finite()), "{o:?}");
                 let alpha = i.real(vr::ALPHA);
-                assert!(alpha > 0.0 && alpha < 1e-300, "alpha = {alpha}");
+                // The share of the command met: ~1e-306, which rounds to 0 in 1 - shortfall / |cmd|.
+                assert!((0.0..1e-300).contains(&alpha), "alpha = {alpha}");
                 let fwd = i.reals::<8>(vr::FORWARD_MAX);
                 let rev = i.reals::<8>(vr::REVERSE_MAX);
                 for k in 0..8 {

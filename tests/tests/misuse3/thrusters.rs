@@ -43,7 +43,7 @@ fn settable(f: &Fmu3, i: &Instance3) -> Vec<u64> {
     let reals: Vec<u32> = f
         .variables(VarType::Real)
         .into_iter()
-        .filter(|&v| v == vr::T_TAU_CMD || v >= vr::T_FORWARD_MAX)
+        .filter(|&v| v == vr::T_TAU_CMD || (v >= vr::T_FORWARD_MAX && v != vr::T_TAU_ALLOC))
         .collect();
     let n: usize = reals.iter().map(|&v| f.len_of(v)).sum();
     let mut r = vec![0.0; n];
@@ -538,7 +538,8 @@ pub(crate) fn cases() -> Vec<Case> {
                 let o = outputs(i);
                 assert!(o.iter().all(|x| x.is_finite()), "{o:?}");
                 let alpha = o[14];
-                assert!(alpha > 0.0 && alpha < 1e-300, "alpha = {alpha}");
+                // The share of the command met: ~1e-306, which rounds to 0 in 1 - shortfall / |cmd|.
+                assert!((0.0..1e-300).contains(&alpha), "alpha = {alpha}");
                 let (fwd, rev) = (i.float64s(vr::T_FORWARD_MAX), i.float64s(vr::T_REVERSE_MAX));
                 for k in 0..8 {
                     let t = o[5 + k];
