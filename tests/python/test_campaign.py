@@ -35,7 +35,7 @@ REPO = Path(__file__).resolve().parents[2]
 # interval, then the runs that reached t_end and the quantiles of their worst-axis late RMS.
 CURVE_COLUMNS = "runs,successes,p_success,ci_low,ci_high,reached,q10,q25,q50,q75,q90"
 
-# No disturbance curve: a configuration of the campaign before it had one.
+# No disturbance curve: these tests' campaigns are of the other stages.
 NO_DC = cfg.DisturbanceCurve(samples=0)
 # 12 samples (6 main, 3 x 2 curve), 24 runs of 2 s
 TINY = Config(samples=6, t_end=2.0, chunk=2, curve=cfg.Curve(sizes=(0.2, 0.6), samples=3), disturbance_curve=NO_DC)
@@ -424,7 +424,7 @@ def test_a_campaign_on_an_existing_cluster_by_its_scheduler_address(reference, t
 # ----------------------------------------------------------------------- issue 16's axes
 
 # Every new axis on (and the thruster FMU with a failed thruster on half of the samples).
-# Without tau_applied: the requests of the campaign before that option.
+# tau_applied off: these tests pin the runs without the tau_alloc -> tau_applied wiring.
 ISSUE16 = cfg.OptionalAxes(failed_thruster=(1, 2, 3, 4, 5, 6, 7, 8), failure_probability=0.5,
                            current=cfg.Current(speed=(0.0, 0.3), down=(-0.02, 0.02), gm_std=(0.0, 0.05)),
                            noise=cfg.Noise(scale=(0.0, 0.5)), tau_applied=False)
