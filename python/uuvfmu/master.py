@@ -9,6 +9,14 @@ protocol" (Gauss-Seidel, controller first):
   the values of 1-2 are recorded at t_k; after the last step, steps 1-2 are done once more at
   t_N = N h and recorded (read, not stepped from): N + 1 samples t_0..t_N, like uuv::sim.
 
+With the thruster FMU (`thrusters_fmu`), step 3 sets tau_k on the thrusters' tau_cmd, gets their
+tau, thrust, power, alpha, roll_moment and sets their tau on the plant; they step after the
+controller. With `tau_applied` (uuvfmu.wiring's tau_alloc -> tau_applied link), after their
+outputs are read their tau_alloc (the force the allocation yields for tau_k) is got and set as
+the controller's tau_applied, before any step: the calls of uuv_master::ClosedLoop with
+`with_tau_applied`, in its order, and the controller is initialized with
+wiring.controller_parameters(tau_applied=True).
+
 One loop (`_loop`), two slave adapters, chosen per FMU by its model description's fmiVersion:
   * `_Fmi2Slave` (fmpy.fmi2.FMU2Slave): a vector is 5 scalar value references;
     set-up instantiate, setupExperiment(0, t_end), enterInitializationMode, parameters,
@@ -68,6 +76,8 @@ PLANT_INPUTS = ("tau",)
 THRUSTER_INPUTS = ("tau_cmd",)
 THRUSTER_VECTORS = (("tau", 5), ("thrust", 8))                  # then power, alpha, roll_moment
 THRUSTER_SCALARS = ("power", "alpha", "roll_moment")
+THRUSTER_ALLOCATED = ("tau_alloc",)                             # with tau_applied: -> ...
+CONTROLLER_APPLIED = ("tau_applied",)                           # ... the controller's tau_applied
 
 
 def _cleanup() -> None:
@@ -332,6 +342,9 @@ class Result:
     thrust: np.ndarray = field(default_factory=lambda: np.empty((0, 8)))
     power: np.ndarray = field(default_factory=lambda: np.empty(0))
     alpha: np.ndarray = field(default_factory=lambda: np.empty(0))
+    # with tau_applied (empty without): the thrusters' tau_alloc the controller got as its
+    # tau_applied at each sample (what their allocation yields for the command tau)
+    tau_alloc: np.ndarray = field(default_factory=lambda: np.empty((0, N_AXES)))
     # with measured=True (empty without): what the controller got instead of eta; e is then
     # the controller's error of the measured eta, e_true = eta - eta_d that of the vehicle
     eta_meas: np.ndarray = field(default_factory=lambda: np.empty((0, N_AXES)))
@@ -358,7 +371,7 @@ def run_closed_loop(plant_fmu: PathArg, controller_fmu: PathArg, mode: int, t_en
                     scenario: bool = True, coupling: str = "gauss-seidel",
                     thrusters_fmu: PathArg | None = None,
                     thruster_params: Mapping[str, Value] | None = None,
-                    measured: bool = False) -> Result:
+                    measured: bool = False, tau_applied: bool = False) -> Result:
     """Run the closed loop plant+controller with fmpy's FMU2Slave (FMI 2.0 FMUs) or FMU3Slave
     (FMI 3.0 FMUs, e.g. target/fmu/fmi3/*.fmu), chosen per FMU by its fmiVersion.
 
@@ -375,9 +388,15 @@ def run_closed_loop(plant_fmu: PathArg, controller_fmu: PathArg, mode: int, t_en
     measured: give the controller the plant's eta_meas, eta_dot_meas, eta_ddot_meas (its
     measurement noise and bias, docs/MODEL.md) instead of the true eta, eta_dot, eta_ddot; the
     metrics are then those of the vehicle's true error e_true.
+    tau_applied: with `thrusters_fmu` only (ValueError naming the argument otherwise): wire the
+    thrusters' tau_alloc to the controller's tau_applied at every sample (uuvfmu.wiring; README,
+    "Failures") and initialize the controller with wiring.controller_parameters(tau_applied=True)
+    (tau_applied_wired = true, over any value of `params`); Result.tau_alloc records what the
+    controller got.
     """
     if coupling not in ("gauss-seidel", "jacobi"):
         raise ValueError(coupling)
+    wiring.check_tau_applied(thrusters_fmu is not None, tau_applied, "tau_applied", "thrusters_fmu")
     from . import scenario as sc
 
     plant_fmu, controller_fmu = str(plant_fmu), str(controller_fmu)
@@ -388,6 +407,7 @@ def run_closed_loop(plant_fmu: PathArg, controller_fmu: PathArg, mode: int, t_en
         pv = {"plant": {}, "controller": sc.expand(controller_fmu, {"mode": mode})}
     pv["plant"].update(sc.expand(plant_fmu, extra["plant"]))
     pv["controller"].update(sc.expand(controller_fmu, extra["controller"]))
+    pv["controller"].update(sc.expand(controller_fmu, wiring.controller_parameters(tau_applied)))
 
     n_steps = int(round(t_end / h))
     n = N_AXES
@@ -407,9 +427,10 @@ def run_closed_loop(plant_fmu: PathArg, controller_fmu: PathArg, mode: int, t_en
         ctrl.initialize(t_end, pv["controller"])
         if thr is not None:
             thr.initialize(t_end, sc.expand(thr.fmu, dict(thruster_params or {})))
-        rec_p, rec_c, rec_t, wall = _loop(plant, ctrl, n_steps, h, coupling == "jacobi", progress,
-                                          progress_every, thr,
-                                          PLANT_OUTPUTS_MEASURED if measured else PLANT_OUTPUTS)
+        rec_p, rec_c, rec_t, rec_a, wall = _loop_recorded(plant, ctrl, n_steps, h, coupling == "jacobi", progress,
+                                                          progress_every, thr,
+                                                          PLANT_OUTPUTS_MEASURED if measured
+                                                          else PLANT_OUTPUTS, tau_applied)
         for sl in slaves:
             sl.terminate()
     finally:
@@ -430,6 +451,8 @@ def run_closed_loop(plant_fmu: PathArg, controller_fmu: PathArg, mode: int, t_en
     if rec_t is not None:
         r.tau_applied, r.thrust = rec_t[:, 0:n], rec_t[:, n:n + 8]
         r.power, r.alpha = rec_t[:, n + 8], rec_t[:, n + 9]
+    if rec_a is not None:
+        r.tau_alloc = rec_a
     if measured:
         r.eta_meas = rec_p[:, 0:n]
         r.e_true = tracking_error(r.eta, r.eta_d)
@@ -450,12 +473,32 @@ def _loop(plant: _Slave, ctrl: _Slave, n_steps: int, h: float, jacobi: bool,
           progress: Callable[[float, float], object] | None,
           progress_every: float,
           thr: _Slave | None = None,
-          plant_outputs: Sequence[str] = PLANT_OUTPUTS) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, float]:
+          plant_outputs: Sequence[str] = PLANT_OUTPUTS,
+          tau_applied: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, float]:
     """The stepping loop of the protocol over two initialized adapters (three with the
     thrusters); returns the recorded plant outputs (`plant_outputs`: the first three go to
     the controller's eta, eta_dot, eta_ddot; default eta, eta_dot, eta_ddot, nu), controller
     outputs (tau, e, s, eta_d) and thruster outputs (tau, thrust, power, alpha, roll_moment;
-    None without) at t_0..t_N, and the loop's wall time."""
+    None without) at t_0..t_N, and the loop's wall time. `tau_applied`: wire the thrusters'
+    tau_alloc to the controller's tau_applied (the controller initialized with
+    wiring.controller_parameters(tau_applied=True)); `_loop_recorded` also returns what it
+    got."""
+    rec_p, rec_c, rec_t, _, wall = _loop_recorded(plant, ctrl, n_steps, h, jacobi, progress, progress_every,
+                                                  thr, plant_outputs, tau_applied)
+    return rec_p, rec_c, rec_t, wall
+
+
+def _loop_recorded(plant: _Slave, ctrl: _Slave, n_steps: int, h: float, jacobi: bool,
+                   progress: Callable[[float, float], object] | None,
+                   progress_every: float,
+                   thr: _Slave | None = None,
+                   plant_outputs: Sequence[str] = PLANT_OUTPUTS,
+                   tau_applied: bool = False,
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, np.ndarray | None, float]:
+    """`_loop`, also returning, after the thruster outputs, the thrusters' tau_alloc set as
+    the controller's tau_applied at t_0..t_N (None without `tau_applied`)."""
+    if tau_applied and thr is None:
+        raise ValueError("tau_applied: the tau_applied wiring needs the thrusters (thr)")
     n = N_AXES
     p_buf = (fmi2Real * (len(plant_outputs) * n))()       # fmi2Real = fmi3Float64 = c_double
     c_buf = (fmi2Real * (len(CONTROLLER_OUTPUTS) * n))()
@@ -485,10 +528,25 @@ def _loop(plant: _Slave, ctrl: _Slave, n_steps: int, h: float, jacobi: bool,
         t_get = thr.raw_getter(parts, t_buf)              # thrusters' tau, thrust, ... -> t_buf
         p_set = plant.setter(PLANT_INPUTS, t_buf)         # t_buf[0:5] = thrusters' tau -> plant
         t_step = thr.stepper(h)
+        if tau_applied:
+            a_buf = (fmi2Real * n)()
+            a_arr = np.ctypeslib.as_array(a_buf)
+            rec_a = np.empty((n_steps + 1, n))
+            a_get = thr.getter(THRUSTER_ALLOCATED, a_buf)        # thrusters' tau_alloc -> a_buf
+            a_set = ctrl.setter(CONTROLLER_APPLIED, a_buf)       # a_buf -> controller tau_applied
+
+            def command() -> None:
+                t_set()
+                t_get()
+                a_get()
+                a_set()
+        else:
+            def command() -> None:
+                t_set()
+                t_get()
 
         def actuate(tk: float) -> None:
-            t_set()
-            t_get()
+            command()
             p_set()
 
         def step_thrusters(tk: float) -> None:
@@ -506,7 +564,8 @@ def _loop(plant: _Slave, ctrl: _Slave, n_steps: int, h: float, jacobi: bool,
             c_set()                         # 2. controller inputs (first 15 entries)
             c_get()                         #    controller outputs tau_k, e, s, eta_d
         actuate(tk)                         # 3. tau_k (first 5 entries) on the plant, or
-                                            #    on the thrusters and theirs on the plant
+                                            #    on the thrusters (their tau_alloc on the
+                                            #    controller) and their tau on the plant
         p_step(tk)                          #    plant t_k -> t_k + h
         c_step(tk)                          # 4. controller t_k -> t_k + h
         step_thrusters(tk)                  #    (thrusters t_k -> t_k + h)
@@ -514,6 +573,8 @@ def _loop(plant: _Slave, ctrl: _Slave, n_steps: int, h: float, jacobi: bool,
         rec_c[k] = c_arr
         if thr is not None:
             rec_t[k] = t_arr
+            if tau_applied:
+                rec_a[k] = a_arr
         if progress is not None and (k + 1) % every == 0:
             progress((k + 1) * h, _time.perf_counter() - wall0)
     # the sample at t_N: steps 1-2 only
@@ -523,11 +584,13 @@ def _loop(plant: _Slave, ctrl: _Slave, n_steps: int, h: float, jacobi: bool,
     rec_p[n_steps] = p_arr
     rec_c[n_steps] = c_arr
     if thr is None:
-        return rec_p, rec_c, None, _time.perf_counter() - wall0
-    t_set()
-    t_get()
+        return rec_p, rec_c, None, None, _time.perf_counter() - wall0
+    command()
     rec_t[n_steps] = t_arr
-    return rec_p, rec_c, rec_t, _time.perf_counter() - wall0
+    if not tau_applied:
+        return rec_p, rec_c, rec_t, None, _time.perf_counter() - wall0
+    rec_a[n_steps] = a_arr
+    return rec_p, rec_c, rec_t, rec_a, _time.perf_counter() - wall0
 
 
 # ---------------------------------------------------------------------------------------- metrics
