@@ -1,8 +1,10 @@
 """Write the closed loop as one FMU with fmpy's container FMU (fmpy 0.3.32):
 target/fmu/closed_loop_container.fmu (plant + controller) and
 target/fmu/closed_loop_thrusters_container.fmu (plant + controller + thrusters: controller tau
--> thrusters tau_cmd, thrusters tau -> plant tau). The connections are uuvfmu.wiring's (one
-definition for the SSP, the container and libcosim).
+-> thrusters tau_cmd, thrusters tau -> plant tau) and
+target/fmu/closed_loop_tau_applied_container.fmu (the three FMUs with the tau_applied wiring:
+also thrusters tau_alloc -> controller tau_applied, the controller's tau_applied_wired = true).
+The connections are uuvfmu.wiring's (one definition for the SSP, the container and libcosim).
 
 fmpy 0.3.32 has no `fmpy.fmucontainer.create_fmu_container` any more: the container is
 `fmpy.container_fmu.cli.create_container_fmu(configuration, unzipdir, filename)` with a
@@ -30,10 +32,16 @@ first and controller->plant (tau) last, so at every t_k the controller's inputs 
 its tau is read, and the tau the plant holds for [t_k, t_k+h] is the controller's direct
 feedthrough of the plant outputs of t_k: the same exchange as the Gauss-Seidel protocol of
 docs/ARCHITECTURE.md (plant and controller both step from t_k with inputs of t_k; the order of
-the two doStep calls does not matter then).  The container should therefore reproduce the fmpy
+the two doStep calls does not matter then). With the thrusters the list is plant->controller,
+controller->thrusters (tau_cmd), [thrusters->controller (tau_alloc -> tau_applied),]
+thrusters->plant (tau): tau_alloc, a direct feedthrough of tau_cmd, is read after the command
+of t_k is set, as the fmpy master reads it.  The container should therefore reproduce the fmpy
 master to round-off, provided the inner FMUs answer fmi2GetReal in initialization mode with
 their initial outputs.  The container exposes as outputs the plant's eta/nu and the
-controller's tau/e/s/eta_d, and the controller `mode` as an Integer parameter (start 1).
+controller's tau/e/s/eta_d (and the thrusters' outputs of `EXPOSED`, with the tau_applied
+wiring also their tau_alloc), the controller `mode` as an Integer parameter (start 1) and, with
+the tau_applied wiring, the controller parameters it needs (uuvfmu.wiring.controller_parameters)
+with their values as start values.
 """
 from __future__ import annotations
 
@@ -47,6 +55,7 @@ from pathlib import Path
 from typing import cast
 
 from . import N_AXES, PathArg, names, scenario, wiring
+from .fmus import CONTAINER
 
 
 def _patch_connection_types(fmu_path: Path) -> int:
@@ -76,8 +85,18 @@ def _patch_connection_types(fmu_path: Path) -> int:
     return fixed
 
 
-# The three-FMU container's file name (next to fmus.CONTAINER, the two-FMU one).
+# The three-FMU container's file name (next to fmus.CONTAINER, the two-FMU one), and that of the
+# three-FMU container with the tau_applied wiring.
 CONTAINER_THRUSTERS = "closed_loop_thrusters_container.fmu"
+CONTAINER_TAU_APPLIED = "closed_loop_tau_applied_container.fmu"
+
+
+def container_name(thrusters: bool = False, tau_applied: bool = False) -> str:
+    """The default file name of the container of this loop: CONTAINER (uuvfmu.fmus),
+    CONTAINER_THRUSTERS or CONTAINER_TAU_APPLIED (ValueError for `tau_applied` without
+    `thrusters`)."""
+    wiring.check_tau_applied(thrusters, tau_applied)
+    return CONTAINER_TAU_APPLIED if tau_applied else CONTAINER_THRUSTERS if thrusters else CONTAINER
 
 # The outputs the container exposes, per component: (base name, n), n elements base[1]..base[n],
 # n = 0 the scalar `base`.
@@ -86,29 +105,38 @@ EXPOSED: dict[str, tuple[tuple[str, int], ...]] = {
     wiring.CONTROLLER: (("tau", N_AXES), ("e", N_AXES), ("s", N_AXES), ("eta_d", N_AXES)),
     wiring.THRUSTERS: (("tau", N_AXES), ("thrust", 8), ("power", 0), ("alpha", 0)),
 }
+# Exposed besides `EXPOSED` with the tau_applied wiring.
+EXPOSED_TAU_APPLIED: dict[str, tuple[tuple[str, int], ...]] = {
+    wiring.THRUSTERS: (("tau_alloc", N_AXES),),
+}
 
 
 def build_container(plant_fmu: PathArg, controller_fmu: PathArg, out_path: PathArg, mode: int = 1,
                     t_end: float = scenario.T_END, h: float = scenario.H,
                     thrusters_fmu: PathArg | None = None,
                     thruster_params: Mapping[str, scenario.Value] | None = None,
-                    plant_outputs: Sequence[str] = wiring.MEASUREMENTS) -> Path:
+                    plant_outputs: Sequence[str] = wiring.MEASUREMENTS, tau_applied: bool = False) -> Path:
     """Write the container FMU (FMI 2.0 FMUs inside) to `out_path`; returns it.
 
     plant + controller, or plant + controller + thrusters when `thrusters_fmu` is given,
     connected as uuvfmu.wiring.links (`plant_outputs`: the plant outputs wired to the
-    controller's inputs). `mode`: the start value of the container parameter controller.mode;
-    `thruster_params` (names of the thruster FMU's model description, vectors by base name):
-    container parameters thrusters.<element name> with those start values."""
+    controller's inputs; `tau_applied`, with `thrusters_fmu` only: also thrusters tau_alloc ->
+    controller tau_applied, with the controller parameters of wiring.controller_parameters as
+    container parameters controller.<name> and the thrusters' tau_alloc exposed). `mode`: the
+    start value of the container parameter controller.mode; `thruster_params` (names of the
+    thruster FMU's model description, vectors by base name): container parameters
+    thrusters.<element name> with those start values."""
     from fmpy import read_model_description
     from fmpy.container_fmu.cli import create_container_fmu
     from fmpy.container_fmu.config import Component, Configuration, Connection
     from fmpy.model_description import (CoSimulation, DefaultExperiment, ModelDescription,
                                         ModelVariable, Unknown)
 
+    wiring.check_tau_applied(thrusters_fmu is not None, tau_applied, "tau_applied", "thrusters_fmu")
     fmus = {name: Path(fmu)
             for name, fmu in wiring.component_fmus(plant_fmu, controller_fmu, thrusters_fmu).items()}
-    loop = wiring.links(thrusters=thrusters_fmu is not None, plant_outputs=plant_outputs)
+    loop = wiring.links(thrusters=thrusters_fmu is not None, plant_outputs=plant_outputs,
+                        tau_applied=tau_applied)
     out_path = Path(out_path)
     out_path.parent.mkdir(parents=True, exist_ok=True)
 
@@ -126,6 +154,8 @@ def build_container(plant_fmu: PathArg, controller_fmu: PathArg, out_path: PathA
         if name not in fmus:
             continue
         c, vs = comp[name]
+        if tau_applied:
+            exposed = exposed + EXPOSED_TAU_APPLIED.get(name, ())
         for base, n in exposed:
             for nm in wiring.element_names(fmus[name], base, n):
                 mv = ModelVariable(type="Real", variability="continuous", causality="output",
@@ -138,10 +168,15 @@ def build_container(plant_fmu: PathArg, controller_fmu: PathArg, out_path: PathA
     def parameter(name: str, nm: str, value: names.Scalar, description: str) -> None:
         c, vs = comp[name]
         v = vs[nm]
-        if v.type not in ("Real", "Integer"):
+        if v.type == "Real":
+            start = repr(float(value))
+        elif v.type == "Integer":
+            start = str(int(value))
+        elif v.type == "Boolean":
+            start = "true" if names.coerce(v, value) else "false"
+        else:
             raise TypeError(f"{fmus[name].name}: parameter '{nm}' is {v.type}; the container "
-                            f"exposes Real and Integer parameters only")
-        start = repr(float(value)) if v.type == "Real" else str(int(value))
+                            f"exposes Real, Integer and Boolean parameters only")
         pv = ModelVariable(type=v.type, variability="fixed", causality="parameter", initial="exact",
                            name=f"{name}.{nm}", start=start, description=description)
         variables.append(pv)
@@ -149,6 +184,8 @@ def build_container(plant_fmu: PathArg, controller_fmu: PathArg, out_path: PathA
 
     parameter(wiring.CONTROLLER, names.scalar_name(controller_fmu, "mode"), mode,
               "controller mode: 1 FTDSMC, 2 PD")
+    for nm, value in scenario.expand(controller_fmu, wiring.controller_parameters(tau_applied)).items():
+        parameter(wiring.CONTROLLER, nm, cast(names.Scalar, value), comp[wiring.CONTROLLER][1][nm].description)
     if thrusters_fmu is not None:
         for nm, value in scenario.expand(thrusters_fmu, dict(thruster_params or {})).items():
             parameter(wiring.THRUSTERS, nm, cast(names.Scalar, value),
@@ -160,7 +197,11 @@ def build_container(plant_fmu: PathArg, controller_fmu: PathArg, out_path: PathA
         cb, vb = comp[b]
         connections.append(Connection(ca, [va[an]], cb, [vb[bn]]))
 
-    if thrusters_fmu is not None:
+    if tau_applied:
+        model_name = "uuv_closed_loop_tau_applied_container"
+        description = ("uuv_plant + uuv_controller + uuv_thrusters in fmpy's container FMU, thrusters "
+                       "tau_alloc -> controller tau_applied")
+    elif thrusters_fmu is not None:
         model_name = "uuv_closed_loop_thrusters_container"
         description = "uuv_plant + uuv_controller + uuv_thrusters in fmpy's container FMU"
     else:

@@ -30,6 +30,18 @@ k = 0). With the thrusters (the three-FMU SSP, uuvfmu.ssp.SSP_THRUSTERS) the sam
 outputs have no direct feedthrough, so what the plant gets at t_k (the thrusts reached at t_k)
 is the same in both exchanges.
 
+With the tau_applied wiring (the SSP of uuvfmu.ssp with `tau_applied=True`: thrusters
+tau_alloc -> controller tau_applied, the controller's tau_applied_wired = true) the exchanges
+differ. tau_alloc is a direct feedthrough of tau_cmd, and libcosim reads every output at t_k
+before it sets any input, so the controller steps from t_k with the tau_alloc of the command the
+thrusters held over [t_(k-1), t_k], one step older than their new one; the masters'
+coupling="jacobi" reads tau_alloc after setting the new command (uuvfmu.master,
+uuv_master::ClosedLoop). Its anti-windup then takes every change of tau over a step for a
+shortfall: FTDSMC tracks far worse than in a Gauss-Seidel host with the same wiring
+(tests/python/test_libcosim.py measures both). libcosim's run equals, bit for bit at
+EXACT_STEP, a master that reads every connected output of uuvfmu.wiring's links before setting
+any input (the reference loop of that test).
+
 The slaves are the SSP's components, found by instance name (uuvfmu.wiring: plant,
 controller and, in the three-FMU SSP, thrusters).
 """

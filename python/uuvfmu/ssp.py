@@ -4,9 +4,13 @@
    target/fmu/closed_loop_thrusters.ssp = the same + resources/uuv_thrusters.fmu between them
                                           (controller tau -> thrusters tau_cmd, thrusters tau
                                           -> plant tau)
+   target/fmu/closed_loop_tau_applied.ssp = the three-FMU SSP with the tau_applied wiring
+                                          (+ thrusters tau_alloc -> controller tau_applied,
+                                          controller tau_applied_wired = true)
 The connections are uuvfmu.wiring's (one definition for the SSP, the container and libcosim);
-the parameter values are the paper scenario's (uuvfmu.scenario) and, for the thrusters, the
-`thruster_params` given (none: the FMU's defaults).
+the parameter values are the paper scenario's (uuvfmu.scenario), the wiring's own
+(uuvfmu.wiring.controller_parameters) and, for the thrusters, the `thruster_params` given
+(none: the FMU's defaults).
 
 What the two importers accept (read from their sources, fmpy 0.3.32 / libcosim via libcosimpy 0.0.6):
 
@@ -57,6 +61,7 @@ from xml.sax.saxutils import quoteattr
 from fmpy.model_description import ModelVariable
 
 from . import N_AXES, PathArg, names, scenario, wiring
+from .fmus import SSP
 
 if TYPE_CHECKING:
     from fmpy.ssp.ssd import ParameterSet
@@ -68,8 +73,18 @@ NS = {
     "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations",
 }
 
-# The three-FMU SSP's file name (next to fmus.SSP, the two-FMU one).
+# The three-FMU SSP's file name (next to SSP, the two-FMU one), and that of the three-FMU SSP
+# with the tau_applied wiring.
 SSP_THRUSTERS = "closed_loop_thrusters.ssp"
+SSP_TAU_APPLIED = "closed_loop_tau_applied.ssp"
+
+
+def ssp_name(thrusters: bool = False, tau_applied: bool = False) -> str:
+    """The default file name of the SSP of this loop: SSP, SSP_THRUSTERS or SSP_TAU_APPLIED
+    (ValueError for `tau_applied` without `thrusters`)."""
+    wiring.check_tau_applied(thrusters, tau_applied)
+    return SSP_TAU_APPLIED if tau_applied else SSP_THRUSTERS if thrusters else SSP
+
 
 # Outputs declared besides the connected ones, for fmpy.ssp to record (each declared connector
 # costs fmpy.ssp one fmi2GetReal per step); inputs are declared only when connected.
@@ -134,17 +149,23 @@ def _component(comp: str, fmu_path: PathArg, outputs: Iterable[tuple[str, int]],
 def ssd_text(plant_fmu: PathArg, controller_fmu: PathArg, mode: int = 1, t_end: float = scenario.T_END,
              h: float = scenario.H, thrusters_fmu: PathArg | None = None,
              thruster_params: Mapping[str, scenario.Value] | None = None,
-             plant_outputs: Sequence[str] = wiring.MEASUREMENTS) -> str:
+             plant_outputs: Sequence[str] = wiring.MEASUREMENTS, tau_applied: bool = False) -> str:
     """SystemStructure.ssd of the closed loop: plant + controller, or plant + controller +
     thrusters when `thrusters_fmu` is given (FMI 2.0 FMUs), connected as uuvfmu.wiring.links
-    (`plant_outputs`: the plant outputs wired to the controller's inputs), with the paper
-    scenario's parameter values for controller `mode` and `thruster_params` (names as in the
-    thruster FMU's model description; vectors by base name) for the thrusters."""
+    (`plant_outputs`: the plant outputs wired to the controller's inputs; `tau_applied`, with
+    `thrusters_fmu` only: also thrusters tau_alloc -> controller tau_applied), with the paper
+    scenario's parameter values for controller `mode`, the wiring's controller parameters
+    (wiring.controller_parameters) and `thruster_params` (names as in the thruster FMU's model
+    description; vectors by base name) for the thrusters."""
+    wiring.check_tau_applied(thrusters_fmu is not None, tau_applied, "tau_applied", "thrusters_fmu")
     fmus = wiring.component_fmus(plant_fmu, controller_fmu, thrusters_fmu)
-    loop = wiring.links(thrusters=thrusters_fmu is not None, plant_outputs=plant_outputs)
+    loop = wiring.links(thrusters=thrusters_fmu is not None, plant_outputs=plant_outputs,
+                        tau_applied=tau_applied)
     # the SSP's FMUs are FMI 2.0 (wired by scalar element names): expand gave scalars only
     params = cast("dict[str, dict[str, names.Scalar]]",
                   scenario.scenario_params(plant_fmu, controller_fmu, mode=mode))
+    params[wiring.CONTROLLER].update(cast("dict[str, names.Scalar]", scenario.expand(
+        controller_fmu, wiring.controller_parameters(tau_applied))))
     pset_names = {comp: f"paper_{comp}" for comp in params}
     if thrusters_fmu is not None:
         params[wiring.THRUSTERS] = cast("dict[str, names.Scalar]",
@@ -152,6 +173,9 @@ def ssd_text(plant_fmu: PathArg, controller_fmu: PathArg, mode: int = 1, t_end: 
         pset_names[wiring.THRUSTERS] = wiring.THRUSTERS
         name, description = "uuv_closed_loop_thrusters", \
             "uuv_plant + uuv_controller + uuv_thrusters: controller tau -> thrusters tau_cmd, thrusters tau -> plant"
+        if tau_applied:
+            name += "_tau_applied"
+            description += ", thrusters tau_alloc -> controller tau_applied (tau_applied_wired = true)"
     else:
         name, description = "uuv_closed_loop", "uuv_plant + uuv_controller, wired by equal names"
     xmlns = " ".join(f'xmlns:{p}="{u}"' for p, u in NS.items())
@@ -193,13 +217,14 @@ def ssd_text(plant_fmu: PathArg, controller_fmu: PathArg, mode: int = 1, t_end: 
 def build_ssp(plant_fmu: PathArg, controller_fmu: PathArg, out_path: PathArg, mode: int = 1,
               t_end: float = scenario.T_END, h: float = scenario.H, thrusters_fmu: PathArg | None = None,
               thruster_params: Mapping[str, scenario.Value] | None = None,
-              plant_outputs: Sequence[str] = wiring.MEASUREMENTS) -> Path:
-    """Write the SSP (SystemStructure.ssd of `ssd_text` + the FMUs under resources/) to
-    `out_path` (written to a temporary file first, then renamed); returns `out_path`."""
+              plant_outputs: Sequence[str] = wiring.MEASUREMENTS, tau_applied: bool = False) -> Path:
+    """Write the SSP (SystemStructure.ssd of `ssd_text`, with its arguments, + the FMUs under
+    resources/) to `out_path` (written to a temporary file first, then renamed); returns
+    `out_path`."""
     out_path = Path(out_path)
-    out_path.parent.mkdir(parents=True, exist_ok=True)
     text = ssd_text(plant_fmu, controller_fmu, mode, t_end, h, thrusters_fmu=thrusters_fmu,
-                    thruster_params=thruster_params, plant_outputs=plant_outputs)
+                    thruster_params=thruster_params, plant_outputs=plant_outputs, tau_applied=tau_applied)
+    out_path.parent.mkdir(parents=True, exist_ok=True)
     tmp = out_path.with_suffix(".ssp.tmp")
     with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
         z.writestr("SystemStructure.ssd", text)
