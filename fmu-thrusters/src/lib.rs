@@ -29,7 +29,14 @@ fn on_axis(what: &str, i: usize) -> String {
     format!("{what}, {}", AXIS_LABELS[i])
 }
 
-/// The priority parameters of X, Y, Z, M, N.
+/// The priority parameters of X, Y, Z, M, N: value references and names.
+pub const PRIORITY_VRS: [u32; 5] = [
+    vr::PRIORITY_SURGE,
+    vr::PRIORITY_SWAY,
+    vr::PRIORITY_HEAVE,
+    vr::PRIORITY_PITCH,
+    vr::PRIORITY_YAW,
+];
 pub const PRIORITY_NAMES: [&str; 5] = [
     "priority_surge",
     "priority_sway",
@@ -51,7 +58,7 @@ static DESCRIPTION: LazyLock<ModelDescription> = LazyLock::new(|| {
     let priority = |i: usize| {
         IntegerVar::parameter(
             PRIORITY_NAMES[i],
-            vr::PRIORITY + i as u32,
+            PRIORITY_VRS[i],
             &format!(
                 "Priority rank of the {} component in prioritized allocation (1 = met first; equal ranks in the order surge, sway, heave, pitch, yaw)",
                 AXIS_LABELS[i]
@@ -210,7 +217,7 @@ impl UuvThrusters {
         };
         let mut priority = [0u8; 5];
         for (i, p) in priority.iter_mut().enumerate() {
-            let rank = values.integer(vr::PRIORITY + i as u32);
+            let rank = values.integer(PRIORITY_VRS[i]);
             *p = u8::try_from(rank)
                 .ok()
                 .filter(|r| (1..=5).contains(r))

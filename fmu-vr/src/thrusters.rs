@@ -28,7 +28,11 @@ pub mod vr {
     pub const LAYOUT: u32 = 0;
     pub const THRUSTER_FAILED: u32 = 1;
     pub const ALLOCATION: u32 = 2;
-    pub const PRIORITY: u32 = 3;
+    pub const PRIORITY_SURGE: u32 = 3;
+    pub const PRIORITY_SWAY: u32 = 4;
+    pub const PRIORITY_HEAVE: u32 = 5;
+    pub const PRIORITY_PITCH: u32 = 6;
+    pub const PRIORITY_YAW: u32 = 7;
 }
 
 /// `layout`: the BlueROV2 Heavy's eight thrusters.

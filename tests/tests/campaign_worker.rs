@@ -429,3 +429,58 @@ fn a_runs_allocations_do_not_grow_with_its_steps() {
         );
     }
 }
+
+/// The most buoyant of the +-30 % vehicles that capsized with the thrusters under direct
+/// allocation (sample 44 of a 100-vehicle campaign with the default seed: W - B = -68.9 N,
+/// the disturbance at 1.30 times the paper's).
+fn buoyant_vehicle() -> Value {
+    json!({"disturbance_enabled": true, "disturbance_scale": 1.3041908997962013,
+           "eta_0[1]": 0.159279605483155, "eta_0[2]": -0.2114952596918146,
+           "eta_0[3]": -0.0318391115147027, "eta_0[4]": 0.050756489007508704,
+           "eta_0[5]": 0.015475185028944141, "m": 9.735311535156454, "Iy": 0.1619625070147559,
+           "Iz": 0.4564144681710755, "added_mass[1]": 5.219551281584828,
+           "added_mass[2]": 8.241092378002842, "added_mass[3]": 22.760225188517314,
+           "added_mass[4]": 0.1152521032579293, "added_mass[5]": 0.19641499240694965,
+           "d_lin[1]": 10.63743269378309, "d_lin[3]": 39.654179574067506,
+           "d_lin[4]": 0.5794277011635582, "d_quad[1]": 129.4794278380526,
+           "d_quad[2]": 268.73226167586176, "d_quad[3]": 161.3860485492736,
+           "d_quad[4]": 0.5050988344170495, "d_quad[5]": 1.524192791539247,
+           "W": 99.14879773273927, "B": 168.01705523907447, "zb": -0.008894987236233182,
+           "disturbance_phase": 12.343656717210491})
+}
+
+#[test]
+fn a_buoyant_vehicle_that_capsized_under_direct_allocation_now_tracks() {
+    let mut w = worker();
+    // Direct allocation, tau_applied unwired: the vertical thrusters push down in reverse,
+    // saturate, and the command shrinks with its pitch moment: a capsize in pitch.
+    let direct = with_thrusters(
+        request("direct", 100.0, buoyant_vehicle(), json!({"mode": 1})),
+        json!({"allocation": 1}),
+    );
+    let r = w.run(&direct);
+    assert_eq!(r.outcome, Outcome::Discarded, "{r:?}");
+    assert!(
+        r.message.as_deref().unwrap().contains("pitch theta"),
+        "{r:?}"
+    );
+    // The thrusters can hold it: 68.9 N down and the pitch moment either way.
+    let heave = 168.01705523907447 - 99.14879773273927;
+    let held = uuv::thrusters::attainable::key_numbers(&Default::default(), heave).unwrap();
+    assert!(
+        held.heave_held && held.pitch.min < -6.0 && held.pitch.max > 6.0,
+        "{held:?}"
+    );
+    // Prioritized allocation and tau_applied (the defaults a user wires): it tracks.
+    let prioritized = RunRequest {
+        tau_applied: true,
+        ..with_thrusters(
+            request("prioritized", 100.0, buoyant_vehicle(), json!({"mode": 1})),
+            json!({"allocation": 2}),
+        )
+    };
+    let r = w.run(&prioritized);
+    assert_eq!(r.outcome, Outcome::Ok, "{r:?}");
+    let rms = r.metrics.unwrap().late_rms;
+    assert!(rms.iter().all(|&x| x < 1e-3), "{rms:?}");
+}

@@ -12,6 +12,9 @@
 //! floor-plant, floor-controller, checked-plant, checked-controller. `plant-fmu-noise`: plant-fmu
 //! with the Gauss-Markov current and the measurement noise on every channel switched on.
 //!
+//! `alloc-{heavy,five}-{direct,prioritized}-{within,saturated}`: one thruster allocation per
+//! step, direct or prioritized, on fixed commands within the limits or saturating.
+//!
 //! FMI 3.0 (the same shared libraries, packaged as FMI 3.0 in `target/fmu/fmi3/`): plant-fmu3, ftdsmc-fmu3,
 //! pd-fmu3, loop-fmu3, pd-loop-fmu, pd-loop-fmu3, and both closed loops in one run,
 //! `loops-fmi2-fmi3` (FTDSMC) and `pd-loops-fmi2-fmi3`: FMI 2.0 inside `measured_fmi2`, then
@@ -29,6 +32,7 @@
 use std::hint::black_box;
 
 use uuv::plant::PlantConfig;
+use uuv::thrusters::{AllocationMethod, Allocator, ThrusterConfig, ThrusterLayout};
 use uuv_bench::floor::{Checked, CheckedCalls, FMI_OK, Floor, FloorCalls};
 use uuv_bench::{
     Calls, DirectController, DirectPlant, Fmu, FmuClosedLoop, FmuClosedLoop3, FmuController,
@@ -64,7 +68,8 @@ fn main() {
                  plant-fmu-noise ftdsmc-direct \
                  ftdsmc-fmu pd-direct pd-fmu loop-direct loop-fmu floor-plant floor-controller \
                  checked-plant checked-controller plant-fmu3 ftdsmc-fmu3 pd-fmu3 loop-fmu3 \
-                 pd-loop-fmu pd-loop-fmu3 loops-fmi2-fmi3 pd-loops-fmi2-fmi3)";
+                 pd-loop-fmu pd-loop-fmu3 loops-fmi2-fmi3 pd-loops-fmi2-fmi3 \
+                 alloc-{heavy,five}-{direct,prioritized}-{within,saturated})";
     let (Some(variant), Some(n)) = (
         args.get(1),
         args.get(2).and_then(|s| s.parse::<usize>().ok()),
@@ -208,9 +213,58 @@ fn main() {
                 black_box(out[0]);
             });
         }
+        v if v.starts_with("alloc-") => {
+            let Some((alloc, cmds)) = allocation_variant(v) else {
+                eprintln!("{usage}");
+                std::process::exit(2);
+            };
+            measured(n, |k| {
+                black_box(alloc.allocate(black_box(&cmds[k % cmds.len()])).unwrap());
+            });
+        }
         _ => {
             eprintln!("{usage}");
             std::process::exit(2);
         }
     }
+}
+
+/// `alloc-{heavy,five}-{direct,prioritized}-{within,saturated}`: the allocator and 1,024
+/// fixed pseudo-random commands, forces within +-20 N and moments within +-3 N m (within the
+/// limits) or +-200 N and +-30 N m (saturating), as `benches/allocation.rs` has them.
+fn allocation_variant(v: &str) -> Option<(Allocator, Vec<uuv::Vector5>)> {
+    let parts: Vec<&str> = v.split('-').collect();
+    let [_, layout, method, class] = parts.as_slice() else {
+        return None;
+    };
+    let layout = match *layout {
+        "heavy" => ThrusterLayout::BlueRov2Heavy,
+        "five" => ThrusterLayout::FiveThrusters,
+        _ => return None,
+    };
+    let allocation = match *method {
+        "direct" => AllocationMethod::Direct,
+        "prioritized" => AllocationMethod::Prioritized,
+        _ => return None,
+    };
+    let (f, m) = match *class {
+        "within" => (20.0, 3.0),
+        "saturated" => (200.0, 30.0),
+        _ => return None,
+    };
+    let config = ThrusterConfig {
+        allocation,
+        ..ThrusterConfig::with_layout(layout)
+    };
+    let mut x: u64 = 0x5eed_a110c;
+    let mut uniform = |r: f64| {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        r * (2.0 * ((x >> 11) as f64 / (1u64 << 53) as f64) - 1.0)
+    };
+    let cmds = (0..1024)
+        .map(|_| uuv::Vector5::new(uniform(f), uniform(f), uniform(f), uniform(m), uniform(m)))
+        .collect();
+    Some((Allocator::new(&config, &config.failed).ok()?, cmds))
 }
