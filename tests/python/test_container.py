@@ -9,7 +9,7 @@ the same doubles, so the bound is round-off: 1e-9 (1 + |eta|), like the Rust com
 delay (Jacobi) would show up as differences of order 1e-4..1e-3 m in the transient.
 
 Below, the three-FMU container (with uuv_thrusters) against the fmpy master with
-thrusters_fmu, bit for bit.
+thrusters_fmu, bit for bit, without and with the tau_applied wiring.
 """
 import numpy as np
 import pytest
@@ -127,3 +127,52 @@ def test_thruster_parameters_are_container_parameters(plant_fmu, controller_fmu,
     _assert_bit_for_bit(t, series, m)
     default = run_closed_loop(plant_fmu, controller_fmu, 1, t_end=t_end, h=H, thrusters_fmu=thrusters_fmu)
     assert not np.array_equal(default.eta, m.eta)
+
+
+
+# ---------------------------------------------------------------------------------------------
+# The tau_applied wiring (build_container(..., tau_applied=True)): the connections also carry
+# thrusters tau_alloc -> controller tau_applied, listed right after controller tau -> thrusters
+# tau_cmd, so the container reads tau_alloc after setting the command of t_k and sets it on the
+# controller before the plant's tau: the fmpy master's calls with tau_applied=True. The
+# controller's tau_applied_wired = true is the container parameter controller.tau_applied_wired.
+
+def test_the_tau_applied_container_is_the_master_with_tau_applied_bit_for_bit(
+        plant_fmu, controller_fmu, thrusters_fmu, tmp_path):
+    """Thruster 5 failed, where the wiring matters (README, "Failures"), 8 s: every exposed
+    signal and the thrusters' tau_alloc, bit for bit; and not the unwired master's run."""
+    from fmpy.validation import validate_fmu
+    from uuvfmu.container import CONTAINER_TAU_APPLIED, build_container
+    from uuvfmu.master import run_closed_loop
+    params = {"thruster_failed": 5}
+    t_end = 8.0
+    path = build_container(plant_fmu, controller_fmu, tmp_path / CONTAINER_TAU_APPLIED, t_end=t_end,
+                           thrusters_fmu=thrusters_fmu, thruster_params=params, tau_applied=True)
+    assert validate_fmu(str(path)) == []
+    v = names.variables(path)["controller.tau_applied_wired"]
+    assert (v.type, v.causality, v.variability, v.start) == ("Boolean", "parameter", "fixed", "true")
+    with timed(f"fmpy container FMU with tau_applied, FTDSMC, thruster 5 failed, {t_end:g} s"):
+        t, series = _simulate_container(path, t_end)
+    m = run_closed_loop(plant_fmu, controller_fmu, 1, t_end=t_end, h=H, thrusters_fmu=thrusters_fmu,
+                        thruster_params=params, tau_applied=True)
+    _assert_bit_for_bit(t, series, m)
+    from fmpy import simulate_fmu
+    cols = wiring.element_names(path, "thrusters.tau_alloc", 5)
+    res = simulate_fmu(str(path), start_time=0.0, stop_time=t_end, step_size=H, output_interval=H, output=cols)
+    assert results._same_bits(np.column_stack([res[c] for c in cols]), m.tau_alloc)
+    unwired = run_closed_loop(plant_fmu, controller_fmu, 1, t_end=t_end, h=H, thrusters_fmu=thrusters_fmu,
+                              thruster_params=params)
+    d = np.max(np.abs(series[("plant", "eta")] - unwired.eta))
+    print(f"tau_applied container vs the unwired master: max |d eta| = {d:.3e}")
+    assert d > 1e-2
+
+
+def test_the_containers_without_tau_applied_have_no_tau_applied(plant_fmu, controller_fmu, thrusters_fmu,
+                                                                tmp_path):
+    """Without the wiring the container is the one above the tau_applied section: no tau_alloc
+    output, no controller.tau_applied_wired parameter; the wiring without thrusters is refused."""
+    from uuvfmu.container import build_container
+    path = build_container(plant_fmu, controller_fmu, tmp_path / "c.fmu", thrusters_fmu=thrusters_fmu)
+    assert not [nm for nm in names.variables(path) if "tau_alloc" in nm or "tau_applied" in nm]
+    with pytest.raises(ValueError, match="tau_applied"):
+        build_container(plant_fmu, controller_fmu, tmp_path / "d.fmu", tau_applied=True)

@@ -7,13 +7,15 @@ accuracy claim (late RMS < 1e-4 on every axis) must survive that delay; the thre
 loosened for libcosim: a failure here is a finding to report.
 
 Below, the three-FMU SSP (with uuv_thrusters) in libcosim against the Jacobi fmpy master with
-thrusters_fmu, and both SSPs bit for bit against it at an exact step (uuvfmu.cosim.EXACT_STEP).
+thrusters_fmu, and both SSPs bit for bit against it at an exact step (uuvfmu.cosim.EXACT_STEP);
+then the SSP with the tau_applied wiring, which libcosim's exchange makes another loop than the
+Jacobi master's: bit for bit against a parallel master written out from uuvfmu.wiring.
 """
 import numpy as np
 import pytest
 
 from conftest import H, T_END, timed
-from uuvfmu import names, results
+from uuvfmu import names, results, wiring
 
 
 @pytest.fixture(scope="module")
@@ -183,3 +185,152 @@ def test_libcosim_is_the_jacobi_master_bit_for_bit_at_an_exact_step(loop, plant_
     for label, x, ref in pairs:
         print(f"  {loop}: libcosim {label} vs jacobi master: max |d| = {np.max(np.abs(x - ref)):.3e}")
         assert results._same_bits(x, ref), label
+
+
+# ---------------------------------------------------------------------------------------------
+# The tau_applied wiring (uuvfmu.ssp with tau_applied=True: also thrusters tau_alloc -> controller
+# tau_applied, the controller's tau_applied_wired = true) in libcosim.
+#
+# tau_alloc is a direct feedthrough of the thrusters' tau_cmd, and libcosim reads every output
+# after a step before it sets any input: the controller steps from t_k with the tau_alloc of the
+# command the thrusters held over [t_(k-1), t_k]. The Jacobi master (uuvfmu.master and
+# uuv_master::ClosedLoop, coupling "jacobi") reads tau_alloc after setting the new command, so
+# with this wiring it is not libcosim's exchange. `parallel_master` below makes libcosim's: a
+# master written out from uuvfmu.wiring's links that reads every connected output before it sets
+# any input. Without the wiring it is the Jacobi master (test below), with it libcosim, bit for
+# bit at EXACT_STEP (and, started as fmpy.ssp starts, fmpy.ssp: test_ssp_fmpy.py).
+
+# thruster 5 failed from the start: where the wiring matters (README, "Failures")
+FAILED_5 = {"thruster_failed": 5}
+T_TAU = 8.0
+
+
+def parallel_master(plant_fmu, controller_fmu, thrusters_fmu, t_end, h, record, thruster_params=None,
+                    tau_applied=False, zero_start=False):
+    """The paper scenario's FTDSMC loop of uuvfmu.wiring.links (FMI 2.0 FMUs, fmpy FMU2Slave) in
+    a parallel exchange: at each t_k every component steps from t_k with the inputs it holds,
+    then every connected output and the `record`ed variables ("component.variable") are read,
+    and only then are the inputs set. Before the first step as libcosim starts (the read-then-set
+    done once per component, which settles the chain from the plant to the controller's
+    tau_applied), or with `zero_start` as fmpy.ssp starts (no transfer: every input holds 0).
+    Returns {"component.variable": values at t_1..t_N}."""
+    from uuvfmu import scenario
+    from uuvfmu.master import open_slave, set_values
+    fmus = {c: str(f) for c, f in wiring.component_fmus(plant_fmu, controller_fmu, thrusters_fmu).items()}
+    conns = wiring.scalar_connections(wiring.links(thrusters=thrusters_fmu is not None, tau_applied=tau_applied),
+                                      fmus)
+    params = scenario.scenario_params(fmus["plant"], fmus["controller"], mode=1)
+    params["controller"].update(scenario.expand(fmus["controller"], wiring.controller_parameters(tau_applied)))
+    if thrusters_fmu is not None:
+        params["thrusters"] = scenario.expand(fmus["thrusters"], dict(thruster_params or {}))
+    vrs = {c: names.variables(f) for c, f in fmus.items()}
+    # per component: the value references read after a step (connected outputs, then recorded)
+    reads = {c: [] for c in fmus}
+    for a, an, _, _ in conns:
+        reads[a].append(an)
+    for key in record:
+        c, nm = key.split(".", 1)
+        reads[c].append(nm)
+    reads = {c: list(dict.fromkeys(nms)) for c, nms in reads.items()}
+    slaves = {}
+    try:
+        for c, f in fmus.items():
+            s = slaves[c] = open_slave(f, c)
+            s.setupExperiment(startTime=0.0, stopTime=t_end)
+            s.enterInitializationMode()
+            set_values(s, f, params[c])
+            s.exitInitializationMode()
+
+        def read():
+            return {(c, nm): v for c, nms in reads.items()
+                    for nm, v in zip(nms, slaves[c].getReal([vrs[c][nm].valueReference for nm in nms]))}
+
+        def transfer(values):
+            for b in fmus:
+                pairs = [(vrs[b][bn].valueReference, values[(a, an)]) for a, an, bb, bn in conns if bb == b]
+                if pairs:
+                    slaves[b].setReal([vr for vr, _ in pairs], [v for _, v in pairs])
+
+        if not zero_start:
+            for _ in fmus:
+                transfer(read())
+        n = int(round(t_end / h))
+        out = {key: np.empty(n) for key in record}
+        for k in range(n):
+            for s in slaves.values():
+                s.doStep(k * h, h)
+            values = read()
+            for key in record:
+                out[key][k] = values[tuple(key.split(".", 1))]
+            transfer(values)
+        for s in slaves.values():
+            s.terminate()
+    finally:
+        for s in slaves.values():
+            s.freeInstance()
+    return out
+
+
+@pytest.fixture(scope="module")
+def cosim_tau_applied(plant_fmu, controller_fmu, thrusters_fmu, tmp_path_factory):
+    """libcosim, the tau_applied SSP with thruster 5 failed, T_TAU s at EXACT_STEP, recording
+    every default signal and the thrusters' tau_alloc."""
+    from uuvfmu.cosim import DEFAULT_RECORD, EXACT_STEP, run_ssp
+    from uuvfmu.ssp import SSP_TAU_APPLIED, build_ssp
+    path = build_ssp(plant_fmu, controller_fmu, tmp_path_factory.mktemp("ssp_tau") / SSP_TAU_APPLIED, mode=1,
+                     t_end=T_TAU, h=EXACT_STEP, thrusters_fmu=thrusters_fmu, thruster_params=FAILED_5,
+                     tau_applied=True)
+    record = {**DEFAULT_RECORD, "thrusters": (*DEFAULT_RECORD["thrusters"], "tau_alloc")}
+    with timed(f"libcosim tau_applied SSP, FTDSMC, thruster 5 failed, {T_TAU:g} s at 2^-9 s"):
+        return run_ssp(path, t_end=T_TAU, h=EXACT_STEP, record=record)
+
+
+def test_the_parallel_master_without_the_wiring_is_the_jacobi_master(plant_fmu, controller_fmu, thrusters_fmu):
+    """The reference below is the exchange the tests above establish for libcosim: without the
+    tau_applied wiring it equals the Jacobi master bit for bit (thruster 5 failed, 2 s)."""
+    from uuvfmu.cosim import EXACT_STEP
+    t_end, h = 2.0, EXACT_STEP
+    keys = [f"plant.eta[{i}]" for i in range(1, 6)] + [f"thrusters.thrust[{i}]" for i in range(1, 9)]
+    ref = parallel_master(plant_fmu, controller_fmu, thrusters_fmu, t_end, h, keys, FAILED_5)
+    from uuvfmu.master import run_closed_loop
+    j = run_closed_loop(plant_fmu, controller_fmu, 1, t_end=t_end, h=h, coupling="jacobi",
+                        thrusters_fmu=thrusters_fmu, thruster_params=FAILED_5)
+    assert results._same_bits(np.column_stack([ref[k] for k in keys[:5]]), j.eta[1:])
+    assert results._same_bits(np.column_stack([ref[k] for k in keys[5:]]), j.thrust[1:])
+
+
+def test_the_tau_applied_ssp_in_libcosim_is_the_parallel_master_bit_for_bit(
+        cosim_tau_applied, plant_fmu, controller_fmu, thrusters_fmu):
+    """Every recorded signal (plant eta, nu; controller e, tau, eta_d, s; thrusters tau, thrust,
+    power, alpha, tau_alloc) at every t_1..t_N: libcosim applied the SSD's tau_applied_wired =
+    true and the tau_alloc -> tau_applied connections."""
+    from uuvfmu.cosim import EXACT_STEP
+    r = cosim_tau_applied
+    assert set(r.slaves) == {"plant", "controller", "thrusters"}
+    keys = sorted(r.series)
+    assert {f"thrusters.tau_alloc[{i}]" for i in range(1, 6)} <= set(keys)
+    ref = parallel_master(plant_fmu, controller_fmu, thrusters_fmu, T_TAU, EXACT_STEP, keys, FAILED_5,
+                          tau_applied=True)
+    assert np.array_equal(r.t, np.arange(1, len(r.t) + 1) * EXACT_STEP)
+    for key in keys:
+        assert results._same_bits(r.series[key], ref[key]), (key, np.max(np.abs(r.series[key] - ref[key])))
+    assert np.all(r.vector("thrusters", "thrust", 8)[:, 4] == 0.0)     # thruster 5 failed
+
+
+def test_with_tau_applied_libcosim_is_not_the_jacobi_master(cosim_tau_applied, plant_fmu, controller_fmu,
+                                                             thrusters_fmu):
+    """The Jacobi master (coupling="jacobi", tau_applied=True: the call order of
+    uuv_master::ClosedLoop) gives the controller the tau_alloc of the new command, libcosim that
+    of the previous one: another trajectory (measured: 0.23 m in eta over 8 s). And the wiring
+    changes libcosim's run: the SSP without it is yet another one."""
+    from uuvfmu.cosim import EXACT_STEP
+    from uuvfmu.master import run_closed_loop
+    j = run_closed_loop(plant_fmu, controller_fmu, 1, t_end=T_TAU, h=EXACT_STEP, coupling="jacobi",
+                        thrusters_fmu=thrusters_fmu, thruster_params=FAILED_5, tau_applied=True)
+    eta = cosim_tau_applied.vector("plant", "eta")
+    d = np.max(np.abs(eta - j.eta[1:]))
+    print(f"libcosim with tau_applied vs the jacobi master with tau_applied: max |d eta| = {d:.3e}")
+    assert d > 1e-3
+    unwired = run_closed_loop(plant_fmu, controller_fmu, 1, t_end=T_TAU, h=EXACT_STEP, coupling="jacobi",
+                              thrusters_fmu=thrusters_fmu, thruster_params=FAILED_5)
+    assert np.max(np.abs(eta - unwired.eta[1:])) > 1e-3

@@ -5,7 +5,8 @@ so the test passes the SSD's own values (uuvfmu.ssp.fmpy_parameter_set), typed. 
 Jacobi (one step of delay in tau, like libcosim), its time accumulated.
 
 Below, the three-FMU SSP (with uuv_thrusters): its wiring, and both SSPs against the Jacobi fmpy
-master, which fmpy.ssp equals after its first step at an exact step (uuvfmu.cosim.EXACT_STEP).
+master, which fmpy.ssp equals after its first step at an exact step (uuvfmu.cosim.EXACT_STEP);
+last the SSP with the tau_applied wiring, against the parallel master of test_libcosim.py.
 """
 import numpy as np
 import pytest
@@ -158,3 +159,64 @@ def test_three_fmus_track_at_the_paper_step(plant_fmu, controller_fmu, thrusters
     rms = np.sqrt(np.mean((eta - eta_d)[late] ** 2, axis=0))
     print("fmpy.ssp with thrusters: FTDSMC late RMS of eta - eta_d", rms)
     assert np.all(rms < 1e-3), rms
+
+
+# ---------------------------------------------------------------------------------------------
+# The tau_applied wiring (uuvfmu.ssp with tau_applied=True): its SSD, and fmpy.ssp's run against
+# test_libcosim.parallel_master started as fmpy.ssp starts (every input 0, no transfer before the
+# first step), which it equals bit for bit from the first step at EXACT_STEP: fmpy.ssp's exchange
+# reads every output after the step before it sets any input, so the controller steps from t_k
+# with the thrusters' tau_alloc of the command they held over [t_(k-1), t_k].
+
+def test_the_tau_applied_ssd_is_the_wiring(plant_fmu, controller_fmu, thrusters_fmu, tmp_path):
+    """The connections of uuvfmu.wiring.links(thrusters=True, tau_applied=True), in that order:
+    thrusters tau_alloc -> controller tau_applied right after controller tau -> thrusters
+    tau_cmd; the controller's binding has tau_applied_wired = true, which fmpy_parameter_set
+    passes as the Python True."""
+    from fmpy.ssp.ssd import read_ssd
+    from uuvfmu.ssp import SSP_TAU_APPLIED, build_ssp, fmpy_parameter_set
+    path = build_ssp(plant_fmu, controller_fmu, tmp_path / SSP_TAU_APPLIED, thrusters_fmu=thrusters_fmu,
+                     tau_applied=True)
+    ssd = read_ssd(str(path))
+    fmus = wiring.component_fmus(plant_fmu, controller_fmu, thrusters_fmu)
+    conns = _connections(ssd)
+    assert conns == wiring.scalar_connections(wiring.links(thrusters=True, tau_applied=True), fmus)
+    assert len(conns) == 30
+    for i in range(1, 6):
+        assert conns[15 + i - 1] == ("controller", f"tau[{i}]", "thrusters", f"tau_cmd[{i}]")
+        assert conns[20 + i - 1] == ("thrusters", f"tau_alloc[{i}]", "controller", f"tau_applied[{i}]")
+    ps = {p.name: p.value for p in fmpy_parameter_set(path).parameters}
+    assert ps["controller.tau_applied_wired"] is True
+    assert "tau_applied_wired" not in {p.name.split(".", 1)[1] for p in fmpy_parameter_set(
+        build_ssp(plant_fmu, controller_fmu, tmp_path / "unwired.ssp", thrusters_fmu=thrusters_fmu)).parameters}
+    with pytest.raises(ValueError, match="tau_applied"):
+        build_ssp(plant_fmu, controller_fmu, tmp_path / "none.ssp", tau_applied=True)
+
+
+def test_fmpy_ssp_with_tau_applied_is_the_parallel_master_bit_for_bit(plant_fmu, controller_fmu, thrusters_fmu,
+                                                                      tmp_path):
+    """Thruster 5 failed, 8 s at 2^-9 s: every output fmpy.ssp records, every step. (Its column
+    of an input holds the value the connection gives it after the step: its source's column.)"""
+    from test_libcosim import FAILED_5, T_TAU, parallel_master
+    from uuvfmu.cosim import EXACT_STEP
+    from uuvfmu.ssp import build_ssp
+    h = EXACT_STEP
+    path = build_ssp(plant_fmu, controller_fmu, tmp_path / "tau.ssp", mode=1, t_end=T_TAU, h=h,
+                     thrusters_fmu=thrusters_fmu, thruster_params=FAILED_5, tau_applied=True)
+    with timed(f"fmpy.ssp simulate_ssp, tau_applied, thruster 5 failed, {T_TAU:g} s at 2^-9 s"):
+        res = _fmpy_ssp(path, T_TAU, h)
+    fmus = wiring.component_fmus(plant_fmu, controller_fmu, thrusters_fmu)
+    columns = [k for k in res.dtype.names if k != "time"]
+    keys = [k for k in columns if names.variable(fmus[k.split(".", 1)[0]], k.split(".", 1)[1]).causality == "output"]
+    assert {f"thrusters.tau_alloc[{i}]" for i in range(1, 6)} <= set(keys)
+    sources = {f"{b}.{bn}": f"{a}.{an}"
+               for a, an, b, bn in wiring.scalar_connections(wiring.links(thrusters=True, tau_applied=True), fmus)}
+    assert sorted(set(columns) - set(keys)) == sorted(sources)
+    for key, source in sources.items():
+        assert np.array_equal(res[key], res[source]), key
+    ref = parallel_master(plant_fmu, controller_fmu, thrusters_fmu, T_TAU, h, keys, FAILED_5, tau_applied=True,
+                          zero_start=True)
+    assert len(res) == int(round(T_TAU / h))
+    for key in keys:
+        assert np.array_equal(res[key].view(np.uint64), ref[key].view(np.uint64)), \
+            (key, np.max(np.abs(res[key] - ref[key])))

@@ -76,3 +76,35 @@ def test_a_current_of_0_2_m_s_leaves_ftdsmc_tracking_and_is_felt(plant_fmu, cont
     z = run_closed_loop(plant_fmu, controller_fmu, 1, t_end=2.0, params={"plant": {"current[1]": 0.0}})
     ref = run_closed_loop(plant_fmu, controller_fmu, 1, t_end=2.0)
     assert np.array_equal(z.eta.view(np.uint64), ref.eta.view(np.uint64))
+
+
+def test_the_tau_applied_link_follows_the_thrusters_command():
+    """uuvfmu.wiring: the tau_applied link sits right after controller tau -> thrusters tau_cmd
+    (the container's in-order propagation then reads tau_alloc after the command is set), needs
+    the thrusters, and brings the controller parameter the hosts set with it."""
+    from uuvfmu import wiring
+    loop = wiring.links(thrusters=True, tau_applied=True)
+    assert [(lk.start, lk.start_var, lk.end, lk.end_var) for lk in loop[3:]] == [
+        ("controller", "tau", "thrusters", "tau_cmd"),
+        ("thrusters", "tau_alloc", "controller", "tau_applied"),
+        ("thrusters", "tau", "plant", "tau")]
+    assert loop[:4] + loop[5:] == wiring.links(thrusters=True)
+    assert wiring.controller_parameters(tau_applied=True) == {"tau_applied_wired": True}
+    assert wiring.controller_parameters() == {}
+    with pytest.raises(ValueError, match="tau_applied"):
+        wiring.links(tau_applied=True)
+
+
+def test_the_fmi3_loop_with_tau_applied_gives_the_fmi2_bits(plant_fmu, controller_fmu, thrusters_fmu,
+                                                            plant3_fmu, controller3_fmu, thrusters3_fmu):
+    params = {"thruster_failed": 5}
+    a = run_closed_loop(plant_fmu, controller_fmu, 1, t_end=2.0, thrusters_fmu=thrusters_fmu,
+                        thruster_params=params, tau_applied=True)
+    b = run_closed_loop(plant3_fmu, controller3_fmu, 1, t_end=2.0, thrusters_fmu=thrusters3_fmu,
+                        thruster_params=params, tau_applied=True)
+    assert a.tau_alloc.shape == (len(a.t), 5)
+    for x, y in ((a.eta, b.eta), (a.tau, b.tau), (a.tau_alloc, b.tau_alloc), (a.thrust, b.thrust)):
+        assert np.array_equal(x.view(np.uint64), y.view(np.uint64))
+    # the controller's anti-windup acted on it: another run than without the wiring
+    c = run_closed_loop(plant_fmu, controller_fmu, 1, t_end=2.0, thrusters_fmu=thrusters_fmu, thruster_params=params)
+    assert c.tau_alloc.shape == (0, 5) and not np.array_equal(a.tau, c.tau)

@@ -9,6 +9,10 @@ loop (numpy sums pairwise, the worker in order). The metrics that sum nothing (m
 max |e|, settling time, max |thrust|, min alpha) are compared bit for bit: they pick one sample
 of the trajectory each, so they agree only if the two masters' trajectories do.
 
+With the request's "tau_applied": true the worker wires the thrusters' tau_alloc to the
+controller's tau_applied (uuv_master::ClosedLoop::with_tau_applied), the fmpy master with
+run_closed_loop(..., tau_applied=True): the same calls in the same order, so the same bits.
+
 The worker program is the one `worker_program()` finds ($UUV_CAMPAIGN_WORKER, which
 scripts/test points at its dev build); it must be newer than its sources.
 """
@@ -50,7 +54,8 @@ def worker(plant_fmu, controller_fmu, campaign_worker):
 
 
 def _request(plant_fmu, controller_fmu, thrusters_fmu, mode: int, t_end: float, plant: dict,
-             thrusters: dict, coupling: str = "gauss-seidel", measured: bool = False) -> dict:
+             thrusters: dict, coupling: str = "gauss-seidel", measured: bool = False,
+             tau_applied: bool = False) -> dict:
     """A campaign request (uuvfmu.campaign.samples.request's shape) with the thruster FMU."""
     req = {
         "run": "t", "t_end": t_end, "h": 1e-3, "coupling": coupling,
@@ -60,6 +65,8 @@ def _request(plant_fmu, controller_fmu, thrusters_fmu, mode: int, t_end: float, 
     }
     if measured:
         req["measured"] = True
+    if tau_applied:
+        req["tau_applied"] = True
     return req
 
 
@@ -69,7 +76,7 @@ def _fmpy(plant_fmu, controller_fmu, thrusters_fmu, req: dict) -> tuple[dict, di
     r = run_closed_loop(plant_fmu, controller_fmu, req["controller"]["mode"], t_end=req["t_end"], h=req["h"],
                         params={"plant": req["plant"], "controller": req["controller"]}, scenario=False,
                         coupling=req["coupling"], thrusters_fmu=thrusters_fmu, thruster_params=req["thrusters"],
-                        measured=bool(req.get("measured")))
+                        measured=bool(req.get("measured")), tau_applied=bool(req.get("tau_applied")))
     n = len(r.t) - 1
     t = np.arange(n + 1) * req["h"]
     t[1:] = np.arange(n) * req["h"] + req["h"]
@@ -113,6 +120,15 @@ CASES = {
                                         "seed": -7}, {}, "gauss-seidel"),
     "pd measured noise jacobi": (2, 10.0, {**sc.NAVIGATION_NOISE, "seed": 99}, {"thruster_failed": 4},
                                  "jacobi"),
+    # the tau_applied wiring, thruster 5 failed (where it matters: README, "Failures"), either
+    # coupling; a failure detected late under the five-thruster layout; and with noise
+    "ftdsmc failed 5 tau_applied": (1, 8.0, {}, {"thruster_failed": 5}, "gauss-seidel"),
+    "ftdsmc failed 5 tau_applied jacobi": (1, 8.0, {}, {"thruster_failed": 5}, "jacobi"),
+    "ftdsmc five thrusters failed 4 late tau_applied": (1, 6.0, {}, {"layout": 2, "thruster_failed": 4,
+                                                                    "failure_time": 2.0, "detection_delay": 0.5},
+                                                        "gauss-seidel"),
+    "ftdsmc measured noise direct tau_applied": (1, 5.0, {**sc.NAVIGATION_NOISE, "seed": 5},
+                                                 {"allocation": 1, "thruster_failed": 7}, "gauss-seidel"),
 }
 
 
@@ -121,14 +137,14 @@ def test_the_rust_worker_with_thrusters_gives_the_fmpy_masters_metrics(case, wor
                                                                        thrusters_fmu):
     mode, t_end, plant, thr, coupling = CASES[case]
     req = _request(plant_fmu, controller_fmu, thrusters_fmu, mode, t_end, plant, thr, coupling,
-                   measured="measured" in case)
+                   measured="measured" in case, tau_applied="tau_applied" in case)
     rep = worker(req)
     assert rep["outcome"] == "ok", rep["message"]
     assert rep["steps"] == round(t_end / 1e-3)
     m, tm = _fmpy(plant_fmu, controller_fmu, thrusters_fmu, req)
     rel = _compare(rep["metrics"], m, case) + _compare(rep["thrusters"], tm, case)
     print(f"{case}: summed metrics agree to {max(rel):.1e} relative, the others bit for bit")
-    if mode == 1 and thr.get("layout", 1) == 1 and "measured" not in case:
+    if mode == 1 and thr.get("layout", 1) == 1 and "measured" not in case and t_end >= 20.0:
         assert max(rep["metrics"]["late_rms"]) < 1e-3
     if mode == 2:
         assert rep["thrusters"]["min_alpha"] < 1.0     # PD saturates
@@ -149,3 +165,29 @@ def test_the_three_fmu_loop_is_not_the_two_fmu_loop(worker, plant_fmu, controlle
     assert math.isfinite(a["thrusters"]["energy"]) and a["thrusters"]["energy"] > 0
     # the thruster FMU's parameter names are its model description's
     assert set(names.variables(thrusters_fmu)) >= {"layout", "thruster_failed", "tau_lag"}
+
+
+def test_tau_applied_changes_the_run_as_in_the_rust_master(worker, plant_fmu, controller_fmu, thrusters_fmu):
+    """Thruster 5 failed, 8 s: FTDSMC without the wiring winds up (README, "Failures": 8-10 m in
+    surge over 100 s), with it it tracks; both masters agree on both runs (the cases above), and
+    the wiring is what separates them. PD ignores tau_applied: the same bits either way."""
+    runs = {}
+    for mode in (1, 2):
+        for wired in (False, True):
+            req = _request(plant_fmu, controller_fmu, thrusters_fmu, mode, 8.0, {}, {"thruster_failed": 5},
+                           tau_applied=wired)
+            rep = worker(req)
+            assert rep["outcome"] == "ok", rep["message"]
+            m, tm = _fmpy(plant_fmu, controller_fmu, thrusters_fmu, req)
+            _compare(rep["metrics"], m, f"mode {mode}, tau_applied {wired}")
+            _compare(rep["thrusters"], tm, f"mode {mode}, tau_applied {wired}")
+            runs[(mode, wired)] = rep["metrics"]
+    print("FTDSMC, thruster 5 failed, worst late RMS: without tau_applied",
+          max(runs[(1, False)]["late_rms"]), "with", max(runs[(1, True)]["late_rms"]))
+    assert max(runs[(1, False)]["late_rms"]) > 1.0 > 0.1 > max(runs[(1, True)]["late_rms"])
+    assert runs[(2, False)] == runs[(2, True)]
+
+
+def test_tau_applied_needs_the_thruster_fmu(plant_fmu, controller_fmu):
+    with pytest.raises(ValueError, match="tau_applied.*thrusters_fmu"):
+        run_closed_loop(plant_fmu, controller_fmu, 1, t_end=0.01, tau_applied=True)
