@@ -6,7 +6,8 @@ ftdsmc.csv, pd.csv, fig3_ftdsmc_trajectory.png, fig4_ftdsmc_error.png, fig5_pd_t
 fig6_pd_error.png, control_effort.png, metrics.csv, comparison.csv (every host against the
 FMI 2.0 fmpy run of its controller: max |d eta| per axis) and fmi3_vs_fmi2.csv (per controller and signal: bit
 identical or not, max |difference|); and both controllers with the thruster FMU between them and
-the plant, calm, in a 0.2 m/s current and with measurement noise: thrusters_ftdsmc.csv / .png,
+the plant, wired as README "Failures" recommends (the thrusters' tau_alloc to the controller's
+tau_applied), calm, in a 0.2 m/s current and with measurement noise: thrusters_ftdsmc.csv / .png,
 thrusters_pd.csv / .png (commanded vs achieved force, thrusts, power), noise_error.png and
 thrusters_metrics.csv."""
 from __future__ import annotations
@@ -68,8 +69,9 @@ ENVIRONMENTS: tuple[tuple[str, dict[str, Value], bool], ...] = (
 
 def run_thrusters(out: Path, t_end: float, h: float, every: float, calm: Mapping[str, Result]) -> None:
     """Both controllers, without and with the thruster FMU between them and the plant
-    (controller -> uuv_thrusters -> plant, its defaults: BlueROV2 Heavy, T200 limits, 50 ms
-    lag), in each of ENVIRONMENTS, plus FTDSMC with thrusters without lag: the metrics
+    (controller -> uuv_thrusters -> plant, its defaults: BlueROV2 Heavy, T200 limits,
+    prioritized allocation, 50 ms lag; the thrusters' tau_alloc wired to the controller's
+    tau_applied, as README "Failures" recommends), in each of ENVIRONMENTS, plus FTDSMC with thrusters without lag: the metrics
     (thrusters_metrics.csv), the commanded vs achieved force, the thrusts and the power of the
     calm runs (thrusters_<controller>.png), the true errors under noise (noise_error.png).
     `calm`: the runs without thrusters already made, by controller name."""
@@ -87,14 +89,14 @@ def run_thrusters(out: Path, t_end: float, h: float, every: float, calm: Mapping
             if env == "calm" and not thrusters:
                 r = calm[name]
             else:
-                what = f"{label} (mode {mode}), {env}, " + (f"with the thrusters {note}".strip()
-                                                           if thrusters else "no thrusters")
+                wired = f"with the thrusters and tau_applied {note}".strip()
+                what = f"{label} (mode {mode}), {env}, " + (wired if thrusters else "no thrusters")
                 print(f"{what}, through fmpy (FMI 2.0)", flush=True)
                 r = run_closed_loop(fmus.plant(), fmus.controller(), mode, t_end=t_end, h=h,
                                     params={"plant": params}, measured=measured,
                                     progress=progress(f"{name} {env}"), progress_every=every,
                                     thrusters_fmu=fmus.thrusters() if thrusters else None,
-                                    thruster_params=thruster_params)
+                                    thruster_params=thruster_params, tau_applied=thrusters)
             rows.append((label, env, thrusters, note, r))
             if env == "calm" and thrusters and not thruster_params:
                 results.write_csv(out / f"thrusters_{name}.csv", r)

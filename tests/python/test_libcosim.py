@@ -334,3 +334,29 @@ def test_with_tau_applied_libcosim_is_not_the_jacobi_master(cosim_tau_applied, p
     unwired = run_closed_loop(plant_fmu, controller_fmu, 1, t_end=T_TAU, h=EXACT_STEP, coupling="jacobi",
                               thrusters_fmu=thrusters_fmu, thruster_params=FAILED_5)
     assert np.max(np.abs(eta - unwired.eta[1:])) > 1e-3
+
+
+def test_with_tau_applied_libcosim_tracks_worse_than_the_gauss_seidel_master(plant_fmu, controller_fmu,
+                                                                            thrusters_fmu, tmp_path):
+    """What the one-step-late tau_alloc costs (README, "SSP, OSP libcosim and fmpy.ssp"), at the
+    paper's 1 ms over T_CMP s, worst-axis late RMS of eta - eta_d: the default thrusters in
+    libcosim, without the wiring (measured 1.2e-4) and with it (0.24), against the Gauss-Seidel
+    fmpy master with it (1.2e-4)."""
+    from uuvfmu.cosim import run_ssp
+    from uuvfmu.master import run_closed_loop
+    from uuvfmu.ssp import build_ssp
+    rms = {}
+    for wired in (False, True):
+        path = build_ssp(plant_fmu, controller_fmu, tmp_path / f"{wired}.ssp", mode=1, t_end=T_CMP, h=H,
+                         thrusters_fmu=thrusters_fmu, tau_applied=wired)
+        r = run_ssp(path, t_end=T_CMP, h=H, record={"plant": ("eta",), "controller": ("eta_d",)})
+        late = r.t >= 0.5 * T_CMP
+        e = (r.vector("plant", "eta") - r.vector("controller", "eta_d"))[late]
+        rms[wired] = float(np.max(np.sqrt(np.mean(e ** 2, axis=0))))
+    gs = run_closed_loop(plant_fmu, controller_fmu, 1, t_end=T_CMP, h=H, thrusters_fmu=thrusters_fmu,
+                         tau_applied=True)
+    gs_rms = float(np.max(gs.metrics["late_rms"]))
+    print(f"worst late RMS over {T_CMP:g} s: libcosim {rms[False]:.3e} without tau_applied, {rms[True]:.3e} "
+          f"with; the Gauss-Seidel master with it {gs_rms:.3e}")
+    assert rms[False] < 1e-3 and gs_rms < 1e-3
+    assert rms[True] > 1e-2
