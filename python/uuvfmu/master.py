@@ -382,7 +382,9 @@ def run_closed_loop(plant_fmu: PathArg, controller_fmu: PathArg, mode: int, t_en
     coupling: "gauss-seidel" (default: the protocol of docs/ARCHITECTURE.md) or "jacobi", a
     diagnostic that reproduces libcosim's / fmpy.ssp's exchange: the plant gets the tau the
     controller computed from the plant outputs of t_{k-1} (controller outputs read before its
-    inputs are updated to t_k).
+    inputs are updated to t_k). With `tau_applied` it is uuv_master's Jacobi coupling, not
+    libcosim's exchange: libcosim and fmpy.ssp give the controller the tau_alloc of the
+    previous command (uuvfmu.cosim).
     thrusters_fmu: put the thruster FMU between them (controller tau -> thrusters tau_cmd,
     thrusters tau -> plant tau), with `thruster_params`.
     measured: give the controller the plant's eta_meas, eta_dot_meas, eta_ddot_meas (its
