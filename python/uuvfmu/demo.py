@@ -67,14 +67,17 @@ ENVIRONMENTS: tuple[tuple[str, dict[str, Value], bool], ...] = (
 )
 
 
-def run_thrusters(out: Path, t_end: float, h: float, every: float, calm: Mapping[str, Result]) -> None:
+def run_thrusters(out: Path, t_end: float, h: float, every: float, calm: Mapping[str, Result],
+                  direct: bool = False) -> None:
     """Both controllers, without and with the thruster FMU between them and the plant
     (controller -> uuv_thrusters -> plant, its defaults: BlueROV2 Heavy, T200 limits,
     prioritized allocation, 50 ms lag; the thrusters' tau_alloc wired to the controller's
     tau_applied, as README "Failures" recommends), in each of ENVIRONMENTS, plus FTDSMC with thrusters without lag: the metrics
     (thrusters_metrics.csv), the commanded vs achieved force, the thrusts and the power of the
     calm runs (thrusters_<controller>.png), the true errors under noise (noise_error.png).
-    `calm`: the runs without thrusters already made, by controller name."""
+    `calm`: the runs without thrusters already made, by controller name. `direct`: the
+    thrusters with direct allocation (`allocation` = 1) and tau_applied unwired instead, the
+    actuation of earlier versions (its numbers are kept as a reference by the tests)."""
     rows: list[results.EnvironmentRow] = []
     noisy: list[tuple[str, Result]] = []
     for name, mode in (("ftdsmc", 1), ("pd", 2)):
@@ -89,14 +92,16 @@ def run_thrusters(out: Path, t_end: float, h: float, every: float, calm: Mapping
             if env == "calm" and not thrusters:
                 r = calm[name]
             else:
-                wired = f"with the thrusters and tau_applied {note}".strip()
+                wired = (f"with the thrusters, direct allocation {note}" if direct
+                         else f"with the thrusters and tau_applied {note}").strip()
                 what = f"{label} (mode {mode}), {env}, " + (wired if thrusters else "no thrusters")
                 print(f"{what}, through fmpy (FMI 2.0)", flush=True)
                 r = run_closed_loop(fmus.plant(), fmus.controller(), mode, t_end=t_end, h=h,
                                     params={"plant": params}, measured=measured,
                                     progress=progress(f"{name} {env}"), progress_every=every,
                                     thrusters_fmu=fmus.thrusters() if thrusters else None,
-                                    thruster_params=thruster_params, tau_applied=thrusters)
+                                    thruster_params={**thruster_params, **({"allocation": 1} if direct else {})},
+                                    tau_applied=thrusters and not direct)
             rows.append((label, env, thrusters, note, r))
             if env == "calm" and thrusters and not thruster_params:
                 results.write_csv(out / f"thrusters_{name}.csv", r)

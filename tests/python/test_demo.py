@@ -48,3 +48,20 @@ def test_demo_short(tmp_path, plant_fmu, controller_fmu):
     for r in rows:
         assert r["bit_identical"] == "true" and float(r["max_abs_diff"]) == 0.0, r
         assert int(r["samples"]) == 5001, r
+
+
+def test_direct_allocation_unwired_gives_the_earlier_thruster_table(tmp_path, plant_fmu, controller_fmu):
+    """With direct allocation and tau_applied unwired, the actuation of the versions before
+    prioritized allocation, the demo's 100 s runs with thrusters give the thruster table those
+    versions committed (tests/python/thrusters_metrics_direct.csv, the demo's
+    thrusters_metrics.csv of then) to every printed digit."""
+    from uuvfmu import fmus
+    from uuvfmu.demo import run_thrusters
+    from uuvfmu.master import run_closed_loop
+
+    with timed("the demo's thruster runs, direct allocation, 100 s"):
+        calm = {name: run_closed_loop(fmus.plant(), fmus.controller(), mode, t_end=100.0, h=1e-3)
+                for name, mode in (("ftdsmc", 1), ("pd", 2))}
+        run_thrusters(tmp_path, 100.0, 1e-3, 100.0, calm, direct=True)
+    got = (tmp_path / "thrusters_metrics.csv").read_text()
+    assert got == (Path(__file__).parent / "thrusters_metrics_direct.csv").read_text()
