@@ -312,8 +312,6 @@ def test_bad_configurations_are_errors_naming_the_key(tmp_path):
             "optional.failure_time: must be [low, high] with 0.0 <= low <= high <= 100.0",
         "[optional]\nfailed_thruster = [3]\nfailure_time = [5.0]\n": "optional.failure_time: must be [low, high]",
         "[optional]\ntau_applied = \"yes\"\n": "optional.tau_applied: must be true or false",
-        "master = \"fmpy\"\n[optional]\nthrusters = true\n":
-            "optional.tau_applied: the fmpy master does not wire the thrusters' tau",
         "seed = \n": "not valid TOML",     # last: the command below reads this file
     }
     for text, msg in cases.items():
@@ -731,10 +729,18 @@ def test_tau_applied_is_sent_only_with_the_thrusters_and_the_option(plant_fmu, c
     assert cfg.from_dict(tomllib.loads(cfg.to_toml(c))) == c
 
 
-def test_the_fmpy_master_refuses_a_run_with_tau_applied(tmp_path):
+def test_the_fmpy_master_wires_tau_applied_as_the_rust_master_does(tmp_path):
+    # The thrusters' tau_alloc into the controller's tau_applied (the default with the
+    # thrusters), with failed thrusters and noise, through both masters: the same trajectories.
+    config = Config(samples=4, t_end=2.0, chunk=2, curve=cfg.Curve(samples=0), disturbance_curve=NO_DC,
+                    optional=cfg.OptionalAxes(failed_thruster=(3, 5), noise=cfg.Noise(scale=(0.0, 1.0))))
+    assert config.optional.tau_applied
+    _, rust = _campaign(tmp_path / "rust", config, workers=1)
+    _, fmpy = _campaign(tmp_path / "fmpy", config.with_(master="fmpy"), workers=1)
+    _same_runs(_table(rust), _table(fmpy))
     from uuvfmu.campaign.execute import _FmpyMaster
     rec = _FmpyMaster(tmp_path)._one({"run": "0/ftdsmc", "t_end": 1.0, "h": 1e-3, "tau_applied": True})
-    assert rec["outcome"] == "failed" and "tau_applied" in rec["message"] and "rust master" in rec["message"]
+    assert rec["outcome"] == "failed" and "tau_applied without thrusters_fmu" in rec["message"]
 
 
 # The thruster FMU's allocation and failure time sampled; a failed thruster 3 or 5 on every sample.

@@ -182,9 +182,6 @@ def rerun(out: PathArg, sample_id: int, controllers: Sequence[str] | None = None
         raise ValueError(f"sample_id {sample_id}: the campaign has samples 0..{len(samples) - 1}")
     if (out / FMUS_FILE).is_file() and json.loads((out / FMUS_FILE).read_text()) != _fmu_digests(plant, ctrl, thr):
         print(f"warning: the FMUs in {plant.parent} are not the ones this campaign ran ({out / FMUS_FILE})")
-    if config.optional.uses_thrusters and config.optional.tau_applied:
-        print("warning: the campaign wired the thrusters' tau_alloc into the controller's tau_applied, which the fmpy "
-              "master does not: the rerun's trajectory is not the campaign's run")
     records = read_records(out / RUNS_FILE)
     d = out / "rerun"
     d.mkdir(exist_ok=True)
@@ -197,7 +194,8 @@ def rerun(out: PathArg, sample_id: int, controllers: Sequence[str] | None = None
                                 params={"plant": req["plant"], "controller": req["controller"]},
                                 scenario=False, coupling=req["coupling"],
                                 thrusters_fmu=thr, thruster_params=req.get("thrusters"),
-                                measured=bool(req.get("measured")))
+                                measured=bool(req.get("measured")),
+                                tau_applied=bool(req.get("tau_applied")))
         except FMICallException as e:
             print(f"sample {sample_id} {c.upper()}: {e} (campaign table: "
                   f"{rec['outcome'] + ': ' + str(rec['message']) if rec else 'not run'})")

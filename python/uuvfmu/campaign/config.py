@@ -355,10 +355,6 @@ def from_dict(d: Mapping[str, Any]) -> Config:
     if fx.get("thrusters") and not optional.uses_thrusters:
         raise _err("fixed.thrusters", "set without the thruster FMU in the loop (optional.thrusters = true, "
                                       "optional.failed_thruster or optional.allocation)")
-    if master == "fmpy" and optional.uses_thrusters and optional.tau_applied:
-        raise _err("optional.tau_applied", "the fmpy master does not wire the thrusters' tau_alloc into the "
-                                           "controller's tau_applied: set optional.tau_applied = false, or "
-                                           "master = \"rust\"")
     return Config(
         seed=_int("seed", d.get("seed", base.seed), 0),
         samples=_int("samples", d.get("samples", base.samples), 0),

@@ -18,7 +18,7 @@ Each worker process keeps one master for its life:
 With the thruster FMU (a request with `thrusters`) it travels in the payload too
 (thrusters.fmu), and both masters put it between the controller and the plant; only the rust
 master wires the thrusters' tau_alloc into the controller's `tau_applied` (a request with
-`tau_applied`: the fmpy master fails such a run).
+`tau_applied`), as the Rust one does.
 Both start every run from fmi2Reset of the kept instances (fresh ones after a run that did not
 end OK). A run's record depends on its request only: the tables do not depend on the number of
 workers, the chunking or the order of completion.
@@ -230,11 +230,12 @@ class _FmpyMaster:
         from fmpy.fmi1 import FMICallException
 
         from ..master import PLANT_OUTPUTS, PLANT_OUTPUTS_MEASURED, _loop, tracking_error
+        from ..wiring import controller_parameters
         w0 = time.perf_counter()
-        if r.get("tau_applied"):
+        tau_applied = bool(r.get("tau_applied"))
+        if tau_applied and "thrusters" not in r:
             return {"run": r["run"], "outcome": "failed",
-                    "message": "fmpy master: no tau_applied wiring (the thrusters' tau_alloc into the controller's "
-                               "tau_applied input): run it with the rust master",
+                    "message": "tau_applied without thrusters_fmu: no thruster FMU to take it from",
                     "steps": None, "metrics": None, "wall_time": 0.0}
         n = int(round(r["t_end"] / r["h"]))
         p = c = thr = None
@@ -242,12 +243,13 @@ class _FmpyMaster:
         try:
             p, c = self._ready()
             p.initialize(r["t_end"], r["plant"])
-            c.initialize(r["t_end"], r["controller"])
+            c.initialize(r["t_end"], {**r["controller"], **controller_parameters(tau_applied)})
             if "thrusters" in r:
                 thr = self._ready_thrusters()
                 thr.initialize(r["t_end"], r["thrusters"])
             rec_p, rec_c, rec_t, _ = _loop(p, c, n, r["h"], r["coupling"] == "jacobi", None, 10.0, thr,
-                                           PLANT_OUTPUTS_MEASURED if measured else PLANT_OUTPUTS)
+                                           PLANT_OUTPUTS_MEASURED if measured else PLANT_OUTPUTS,
+                                           tau_applied=tau_applied)
         except FMICallException as e:
             self._free()
             outcome = "discarded" if e.status == 2 else "failed"
