@@ -16,6 +16,8 @@ use std::path::{Path, PathBuf};
 
 use uuv_master::campaign::{Outcome, RunReport, RunRequest, Worker};
 
+/// The communication step [s].
+const H: f64 = 1e-3;
 /// When a failure during the run happens, and how long until the allocator knows.
 const FAILURE_TIME: f64 = 30.0;
 const DETECTION_DELAY: f64 = 0.5;
@@ -71,7 +73,7 @@ impl Row {
                 format!("{rms:.2e} ({}) / {:.3}", AXES[i], m.max_abs_error[3])
             }
             (Outcome::Discarded, _) => {
-                format!("capsizes at {:.2} s", self.report.steps as f64 * 1e-3)
+                format!("capsizes at {:.2} s", self.report.steps as f64 * H)
             }
             _ => format!(
                 "failed: {}",
@@ -117,7 +119,7 @@ fn main() {
                         let req: RunRequest = serde_json::from_value(serde_json::json!({
                             "run": format!("{layout}/{failed}/{controller}/{}", a.name),
                             "t_end": 100.0,
-                            "h": 1e-3,
+                            "h": H,
                             "controller": {"mode": mode},
                             "thrusters_fmu": thrusters,
                             "thrusters": thr,
@@ -169,7 +171,7 @@ fn main() {
             r.controller,
             r.actuation,
             r.report.outcome,
-            r.report.steps as f64 * 1e-3,
+            r.report.steps as f64 * H,
         )
         .unwrap();
     }
