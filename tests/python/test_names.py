@@ -1,5 +1,5 @@
 """Names are looked up by the FMUs' one naming rule, never guessed: an unknown name is a
-KeyError that names it (issue 15: no name-guessing aliases)."""
+KeyError that names it (no name-guessing aliases)."""
 import pytest
 
 from uuvfmu import names, scenario

@@ -1,4 +1,4 @@
-"""Issue 16 (first part): the thruster FMU (uuv_thrusters) between the controller and the plant,
+"""The thruster FMU (uuv_thrusters) between the controller and the plant,
 through the fmpy master (controller -> thrusters -> plant), FMI 2.0 and FMI 3.0."""
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Issue 16: the Rust master with the thruster FMU (uuv_master::ClosedLoop::with_thrusters, behind
+"""The Rust master with the thruster FMU (uuv_master::ClosedLoop::with_thrusters, behind
 the campaign worker uuv-campaign-worker) against the fmpy master's three-FMU loop
 (uuvfmu.master.run_closed_loop(..., thrusters_fmu=...)), on the same requests.
 

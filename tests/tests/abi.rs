@@ -1,4 +1,4 @@
-//! Issue 3: checks of the packaged FMUs through their C ABI (instantiation, independence of
+//! Checks of the packaged FMUs through their C ABI (instantiation, independence of
 //! instances, initialization mode, unknown value references, panics, exported symbols).
 
 use fmu_host::workspace::fmu_test_path;

@@ -1,4 +1,4 @@
-//! Issue 14: the binaries inside the packaged FMUs are the ones users get. Each `.fmu` holds
+//! The binaries inside the packaged FMUs are the ones users get. Each `.fmu` holds
 //! exactly its platforms' binaries (FMI 2.0: linux64, win64; FMI 3.0: x86_64-linux,
 //! aarch64-linux, x86_64-windows); a Linux binary needs at most GLIBC_2.17 (the manylinux2014
 //! baseline) and only glibc's own libraries; a Windows DLL imports only DLLs that Windows

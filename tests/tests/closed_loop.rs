@@ -1,4 +1,4 @@
-//! Issue 3: the paper scenario through the C ABI of the packaged FMUs equals the plain-Rust
+//! The paper scenario through the C ABI of the packaged FMUs equals the plain-Rust
 //! closed loop `uuv::sim::simulate` (same protocol, docs/ARCHITECTURE.md), and the paper's
 //! claims hold through the ABI.
 

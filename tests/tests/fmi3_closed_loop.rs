@@ -1,4 +1,4 @@
-//! Issue 13: the paper's closed loop through the C ABI of the packaged FMI 3.0 FMUs equals
+//! The paper's closed loop through the C ABI of the packaged FMI 3.0 FMUs equals
 //! `uuv::sim::simulate` (and so the FMI 2.0 FMUs) bit for bit, through the harness's raw
 //! calls and through the `fmi` crate's own FMI 3 instances.
 

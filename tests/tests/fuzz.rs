@@ -1,4 +1,4 @@
-//! Issue 5b: randomized call sequences. Random sequences of all 34 FMI 2.0 CS functions on
+//! Randomized call sequences. Random sequences of all 34 FMI 2.0 CS functions on
 //! the three packaged FMUs (plant, controller, thrusters), with random and mostly invalid
 //! arguments: NULL arrays with `nvr > 0`,
 //! unknown value references, NaN/inf/huge/subnormal values, calls in every state, `h <= 0`
@@ -210,7 +210,7 @@ fn random_call_sequences_never_crash_hang_or_return_nan() {
 
 // ---- the FMI 3.0 ABI ---------------------------------------------------------------------
 
-/// Issue 13: the same through the FMI 3.0 ABI of the packaged FMI 3.0 FMUs: random sequences
+/// The same through the FMI 3.0 ABI of the packaged FMI 3.0 FMUs: random sequences
 /// of the fmi3* functions (the supported ones, the get/set of types the FMUs have no
 /// variables of, the ones that do not apply, the other instantiation functions), with
 /// random and mostly invalid arguments: unknown value references, references inside an

@@ -1,4 +1,4 @@
-//! Issue 16: the plant's Gauss-Markov current and measurement noise through the packaged
+//! The plant's Gauss-Markov current and measurement noise through the packaged
 //! FMUs' C ABI (docs/MODEL.md, "Gauss-Markov current" and "Measurement noise"). Off by
 //! default (the measured outputs are the true ones bit for bit, `v_c` is the constant
 //! current); a seed gives one run, through FMI 2.0 and FMI 3.0 alike; the draws are part of

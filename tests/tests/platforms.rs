@@ -1,4 +1,4 @@
-//! Issue 14: the paper's closed loop (FTDSMC and PD, 100 s at 1 ms) gives the same bits on
+//! The paper's closed loop (FTDSMC and PD, 100 s at 1 ms) gives the same bits on
 //! every platform the FMUs carry binaries for. The same master, `paper-loop`
 //! (tests/src/bin/paper-loop.rs), built for Windows and for aarch64 Linux by
 //! `scripts/cross-hosts`, loads the packaged `.fmu` files -- the binaries users get -- and

@@ -1,4 +1,4 @@
-//! Issue 16: the packaged thruster FMU (`uuv_thrusters`) through its C ABI, driven alone by a
+//! The packaged thruster FMU (`uuv_thrusters`) through its C ABI, driven alone by a
 //! command that sweeps from within the T200 limits to well beyond them. Its FMU state
 //! restores bit for bit (on the same instance, and serialized into a fresh one), instances on
 //! threads give the bits of sequential ones, and the outputs are the library's

@@ -1,4 +1,4 @@
-//! Issue 16: the Rust master with the thruster FMU between the controller and the plant
+//! The Rust master with the thruster FMU between the controller and the plant
 //! (`uuv_master::ClosedLoop::with_thrusters`), through the packaged FMUs' C ABI. Every run
 //! is compared bit for bit with a plain-Rust reference built from the library
 //! (`uuv::plant::Plant`, `uuv::control::Controller`, `uuv::thrusters::Thrusters`) and stepped
