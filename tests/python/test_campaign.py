@@ -260,7 +260,7 @@ def test_bad_configurations_are_errors_naming_the_key(tmp_path):
         "[curve]\nsize = [0.1]\n": "curve.size: unknown key",
         "[curve]\nsizes = []\n": "curve.sizes: must be a non-empty list",
         "master = \"matlab\"\n": "master: must be one of rust, fmpy",
-        "[fixed.plant]\nmass = 1.0\n": "fixed:",
+        "[fixed.plant]\nmass = 1.0\n": "fixed.plant.mass: uuv_plant.fmu has no variable `mass`",
         # issue 16's axes
         "[optional]\nthrusters = 1\n": "optional.thrusters: must be true or false",
         "[optional]\nfailed_thruster = [9]\n": "optional.failed_thruster: must be a list of distinct thrusters 0..8",
@@ -269,7 +269,7 @@ def test_bad_configurations_are_errors_naming_the_key(tmp_path):
         "[optional]\nfailed_thruster = [7]\n[fixed.thrusters]\nlayout = 2\n":
             "optional.failed_thruster: fixed.thrusters.layout = 2 has thrusters 1..5",
         "[fixed.thrusters]\ntau_lag = 0.0\n": "fixed.thrusters: set without the thruster FMU",
-        "[optional]\nthrusters = true\n[fixed.thrusters]\nlag = 0.0\n": "fixed: uuv_thrusters.fmu: no variable 'lag'",
+        "[optional]\nthrusters = true\n[fixed.thrusters]\nlag = 0.0\n": "fixed.thrusters.lag: uuv_thrusters.fmu has no variable `lag`",
         "[fixed.pump]\nx = 1\n": "fixed.pump: unknown key (known: controller, plant, thrusters)",
         "[optional.current]\nsped = [0.1, 0.2]\n": "optional.current.sped: unknown key",
         "[optional.current]\nspeed = [0.5, 0.1]\n": "optional.current.speed: must be [low, high]",

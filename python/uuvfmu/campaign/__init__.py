@@ -54,9 +54,34 @@ class Summary:
         return self.computed / self.wall_time if self.wall_time > 0 else math.nan
 
 
-def _prepare(config: Config | None, out: Path, resume: bool) -> Config:
+def _configuration(config: Config | None, out: Path, resume: bool) -> tuple[Config, bool]:
+    """The campaign's configuration and whether it is a new campaign, writing nothing.
+
+    Parameters
+    ----------
+    config
+        The given configuration (None: the defaults, or the folder's when resuming).
+    out
+        The campaign folder.
+    resume
+        Continue the campaign in `out` with its own config.toml.
+
+    Returns
+    -------
+    tuple[Config, bool]
+        The configuration, and True when `out` holds no campaign yet: `run_campaign` then
+        writes config.toml and fmus.json once every check has passed.
+
+    Raises
+    ------
+    ConfigError
+        `out` holds a campaign and `resume` is off, or its config.toml differs from `config`.
+    """
     stored = out / CONFIG_FILE
-    if stored.is_file():
+    # A folder with a config.toml but neither fmus.json nor runs.jsonl never started a run
+    # (an earlier version wrote config.toml before its checks): a new campaign replaces it.
+    started = (out / FMUS_FILE).is_file() or (out / RUNS_FILE).is_file()
+    if stored.is_file() and (resume or started):
         if not resume:
             raise ConfigError(f"{out} already holds a campaign: continue it with --resume, or choose "
                               f"another --out")
@@ -65,13 +90,10 @@ def _prepare(config: Config | None, out: Path, resume: bool) -> Config:
         if config is not None and cfg.from_dict(cfg.to_dict(config)) != have:
             raise ConfigError(f"{stored} differs from the given configuration: a campaign is resumed "
                               f"with its own configuration (leave out --config, or choose another --out)")
-        return have
+        return have, False
     if resume and (out / RUNS_FILE).is_file():
         raise ConfigError(f"{out} has {RUNS_FILE} but no {CONFIG_FILE}: not a campaign folder")
-    config = config or Config()
-    out.mkdir(parents=True, exist_ok=True)
-    cfg.write(config, stored)
-    return config
+    return config or Config(), True
 
 
 def requests(config: Config, samples: Sequence[smp.Sample], plant_fmu: PathArg,
@@ -94,13 +116,11 @@ def _fmu_digests(plant: Path, ctrl: Path, thrusters: Path | None = None) -> dict
     return d
 
 
-def _check_fmus(out: Path, plant: Path, ctrl: Path, thrusters: Path | None = None) -> None:
-    """Records the FMUs' sha256 with a new campaign; a resumed one must run the same FMUs,
-    or its table would mix two models."""
-    have = _fmu_digests(plant, ctrl, thrusters)
+def _check_fmus(out: Path, have: dict[str, str]) -> None:
+    """A resumed campaign must run the FMUs it started with (`have`: their sha256 now), or its
+    table would mix two models; a folder without fmus.json passes."""
     f = out / FMUS_FILE
     if not f.is_file():
-        f.write_text(json.dumps(have, indent=2) + "\n")
         return
     want = json.loads(f.read_text())
     changed = [k for k in have if want.get(k) != have[k]]
@@ -123,7 +143,7 @@ def run_campaign(config: Config | None, out: PathArg, *, resume: bool = False,
                  scheduler: str | None = None, workers: int = 2, client: Any = None,
                  progress: bool = True, on_chunk: Callable[[int], None] | None = None,
                  plant_fmu: PathArg | None = None, controller_fmu: PathArg | None = None,
-                 thrusters_fmu: PathArg | None = None) -> Summary:
+                 thrusters_fmu: PathArg | None = None, source: PathArg | None = None) -> Summary:
     """Runs (or, with resume, continues) the campaign `config` in the folder `out`, then
     writes its tables, figures and report once every run is recorded.
 
@@ -131,15 +151,37 @@ def run_campaign(config: Config | None, out: PathArg, *, resume: bool = False,
     address of an existing Dask scheduler; else `client` (a dask.distributed.Client); else a
     LocalCluster of `workers` processes. The FMUs default to the packaged FMI 2.0 ones
     (target/fmu; the thruster FMU only when the configuration puts it in the loop). Ctrl-C
-    stops it cleanly: the finished runs stay in runs.jsonl and the Summary says interrupted."""
+    stops it cleanly: the finished runs stay in runs.jsonl and the Summary says interrupted.
+
+    The whole configuration is checked before anything is written to `out`: its keys and
+    values (`Config`), every `[fixed.*]` name, type and range against the FMUs' model
+    descriptions (`config.check_fixed`), and every run's request. A configuration error
+    leaves `out` as it was, so a corrected configuration runs into it without `resume`.
+
+    source: the file `config` was read from; a configuration error then starts with it
+    (`my.toml: fixed.plant.mass: ...`)."""
     out = Path(out)
-    config = _prepare(config, out, resume)
+    config, new = _configuration(config, out, resume)
+    if not new:
+        source = out / CONFIG_FILE
     plant = Path(plant_fmu) if plant_fmu else fmus.plant()
     ctrl = Path(controller_fmu) if controller_fmu else fmus.controller()
     thr = _thrusters_fmu(config, thrusters_fmu)
-    samples = smp.samples(config, plant)
-    reqs = requests(config, samples, plant, ctrl, thr)
-    _check_fmus(out, plant, ctrl, thr)
+    try:
+        cfg.check_fixed(config, plant, ctrl, thr)
+        samples = smp.samples(config, plant)
+        reqs = requests(config, samples, plant, ctrl, thr)
+    except ConfigError as e:
+        if source is None:
+            raise
+        raise ConfigError(f"{source}: {e}") from None
+    digests = _fmu_digests(plant, ctrl, thr)
+    _check_fmus(out, digests)
+    out.mkdir(parents=True, exist_ok=True)
+    if new:
+        cfg.write(config, out / CONFIG_FILE)
+    if not (out / FMUS_FILE).is_file():
+        (out / FMUS_FILE).write_text(json.dumps(digests, indent=2) + "\n")
     _write_samples(out / "samples.csv", samples)
     ex: Execution = execute(config, reqs, out / RUNS_FILE, Payload.of(config.master, plant, ctrl, thr),
                             client=client, scheduler=scheduler, workers=workers, progress=progress,

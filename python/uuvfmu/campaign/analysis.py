@@ -18,9 +18,11 @@
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from textwrap import fill
 from types import ModuleType
 from typing import Any
 
@@ -214,11 +216,22 @@ def _driver_inputs(sel: Sequence[Row], params: Sequence[str]) -> dict[str, np.nd
     return x
 
 
-def first_order_index(x: np.ndarray, y: np.ndarray, bins: int = 20) -> float:
+# The first-order indices' bins, and the main-stage runs per controller they need (two per
+# bin); with fewer, the drivers are ranked by the rank correlation and have no index.
+SOBOL_BINS = 20
+MIN_SOBOL_SAMPLES = 2 * SOBOL_BINS
+
+
+def first_order_index(x: np.ndarray, y: np.ndarray, bins: int = SOBOL_BINS) -> float:
     """The first-order Sobol index Var(E[y | x]) / Var(y), estimated from the given samples by
     binning x into `bins` equal-count bins (Plischke's given-data estimator; it sees effects
-    that are not monotone, which a rank correlation misses; bias about bins / len(x))."""
-    if len(x) < 2 * bins or np.ptp(x) == 0 or np.var(y) == 0:
+    that are not monotone, which a rank correlation misses; bias about bins / len(x)).
+
+    Returns NaN with fewer than 2 `bins` samples (too few to estimate it), 0 when x or y is
+    constant."""
+    if len(x) < 2 * bins:
+        return math.nan
+    if np.ptp(x) == 0 or np.var(y) == 0:
         return 0.0
     order = np.argsort(x, kind="stable")
     parts = np.array_split(y[order], bins)
@@ -229,13 +242,26 @@ def first_order_index(x: np.ndarray, y: np.ndarray, bins: int = 20) -> float:
 @dataclass(frozen=True)
 class Driver:
     name: str
-    sobol: float        # first-order index of log10(worst-axis late RMS)
+    sobol: float        # first-order index of log10(worst-axis late RMS); NaN: too few samples
     spearman: float     # rank correlation (sign: larger values give worse tracking when > 0)
+
+
+def main_runs(table: Sequence[Row], controller: str) -> int:
+    """The controller's main-stage runs."""
+    return sum(r["controller"] == controller and r["stage"] == "main" for r in table)
+
+
+def has_indices(runs: int) -> bool:
+    """Whether `runs` main-stage runs are enough for the first-order indices
+    (MIN_SOBOL_SAMPLES)."""
+    return runs >= MIN_SOBOL_SAMPLES
 
 
 def drivers(table: Sequence[Row], params: Sequence[str], controller: str) -> list[Driver]:
     """How much each sampled parameter (and the net weight W - B) explains of the worst-axis
-    late RMS over the main stage, largest first-order index first."""
+    late RMS over the main stage: largest first-order index first, or, with fewer than
+    MIN_SOBOL_SAMPLES runs (no index: NaN), largest |rank correlation| first. None with fewer
+    than 3 runs."""
     from scipy.stats import spearmanr
     sel = [r for r in table if r["controller"] == controller and r["stage"] == "main"]
     if len(sel) < 3:
@@ -245,7 +271,20 @@ def drivers(table: Sequence[Row], params: Sequence[str], controller: str) -> lis
     for name, x in _driver_inputs(sel, params).items():
         rho = 0.0 if np.ptp(x) == 0 or np.ptp(y) == 0 else float(spearmanr(x, y).statistic)
         out.append(Driver(name, first_order_index(x, y), rho))
-    return sorted(out, key=lambda d: (-d.sobol, d.name))
+    if has_indices(len(sel)):
+        return sorted(out, key=lambda d: (-d.sobol, d.name))
+    return sorted(out, key=lambda d: (-abs(d.spearman), d.name))
+
+
+def drivers_caveat(runs: int) -> str:
+    """What the drivers are with `runs` main-stage runs, when they are not the first-order
+    indices ("" when they are)."""
+    if runs < 3:
+        return f"no drivers: {runs} main-stage runs, fewer than the 3 a rank correlation needs"
+    if has_indices(runs):
+        return ""
+    return (f"{runs} main-stage runs, fewer than the {MIN_SOBOL_SAMPLES} the first-order Sobol indices need "
+            f"({SOBOL_BINS} bins of at least 2): ranked by the Spearman rank correlation instead")
 
 
 @dataclass(frozen=True)
@@ -344,12 +383,22 @@ def fig_drivers(path: Path, config: Config, table: Sequence[Row], params: Sequen
     fig, axes = plt.subplots(1, len(config.controllers), figsize=(5.2 * len(config.controllers), 4.8),
                              squeeze=False)
     for ax, c in zip(axes[0], config.controllers):
+        n = main_runs(table, c)
         d = drivers(table, params, c)[:top][::-1]
-        ax.barh([x.name for x in d], [x.sobol for x in d], color=COLORS.get(c))
-        for i, x in enumerate(d):
-            ax.text(x.sobol + 0.01, i, f"rho {x.spearman:+.2f}", va="center", fontsize=8)
-        ax.set_xlim(0, 1.15)
-        ax.set_xlabel("first-order Sobol index of log10(worst-axis late RMS)")
+        if has_indices(n):
+            ax.barh([x.name for x in d], [x.sobol for x in d], color=COLORS.get(c))
+            for i, x in enumerate(d):
+                ax.text(x.sobol + 0.01, i, f"rho {x.spearman:+.2f}", va="center", fontsize=8)
+            ax.set_xlim(0, 1.15)
+            ax.set_xlabel("first-order Sobol index of log10(worst-axis late RMS)")
+        else:
+            # too few runs for the indices: the bars are the rank correlations, and say so
+            ax.barh([x.name for x in d], [x.spearman for x in d], color=COLORS.get(c))
+            ax.axvline(0.0, color="k", lw=0.8)
+            ax.set_xlim(-1.1, 1.1)
+            ax.set_xlabel("Spearman rank correlation with log10(worst-axis late RMS)")
+            ax.text(0.5, 0.98, fill(drivers_caveat(n), 48, break_on_hyphens=False), transform=ax.transAxes,
+                    ha="center", va="top", fontsize=8, bbox={"facecolor": "white", "edgecolor": "0.6", "alpha": 0.9})
         ax.set_title(f"{c.upper()}: what drives the worst cases")
         ax.grid(True, axis="x", alpha=0.3)
     fig.tight_layout()
@@ -428,6 +477,30 @@ def _cell(x: float) -> str:
 def _cell_x(x: float) -> str:
     """A CSV cell of a measured value (a late RMS): every digit, or empty where there is none."""
     return "" if math.isnan(x) else repr(x)
+
+
+# A run's message: "<component> <call> at t = <t>: <status>: <what the FMU logged>", where the
+# FMU's log repeats the call and the step before its reason.
+_MESSAGE = re.compile(r"(?P<head>\S+ fmi[23]\w+(?:\([^)]*\))? at t = [^:]+: fmi[23]\w+): (?P<rest>.*)", re.S)
+_REPEATED = (re.compile(r"fmi[23]\w+: "),                                      # the call again
+             re.compile(r"step from t = \S+ by h = \S+ (?:discarded|failed): "),  # the step again
+             re.compile(r"step from t = \S+ s: "))                             # and the FMU's own
+
+
+def short_message(message: str, width: int = 200) -> str:
+    """A run's message for the report: the repeated front dropped (the call and the step the
+    FMU's log restates), then, when still longer than `width`, its middle elided; the reason at
+    its end is kept."""
+    m = _MESSAGE.fullmatch(message)
+    if m:
+        rest = m["rest"]
+        for p in _REPEATED:
+            rest = p.sub("", rest, count=1) if p.match(rest) else rest
+        message = f"{m['head']}: {rest}"
+    if len(message) <= width:
+        return message
+    tail = (width - 5) // 2
+    return f"{message[:width - 5 - tail]} ... {message[-tail:]}"
 
 
 def _breaking_point_text(spec: CurveSpec, curve: Sequence[CurvePoint], controller: str) -> str:
@@ -562,9 +635,16 @@ def report(config: Config, table: Sequence[Row], params: Sequence[str], curve: S
            "estimator over the main stage; runs that did not end OK count as 10x the worst), and "
            "the Spearman rank correlation (its sign: > 0, larger values track worse).", ""]
     for c in config.controllers:
+        n = main_runs(table, c)
         d = drivers(table, params, c)[:5]
-        md.append(f"- {c.upper()}: " + (", ".join(f"`{x.name}` S1 = {x.sobol:.2f} (rho {x.spearman:+.2f})"
-                                                 for x in d) or "none (fewer than 3 main-stage runs)"))
+        if not d:
+            md.append(f"- {c.upper()}: none (fewer than 3 main-stage runs)")
+        elif has_indices(n):
+            md.append(f"- {c.upper()}: " + ", ".join(f"`{x.name}` S1 = {x.sobol:.2f} (rho {x.spearman:+.2f})"
+                                                     for x in d))
+        else:
+            md.append(f"- {c.upper()}: " + ", ".join(f"`{x.name}` rho {x.spearman:+.2f}" for x in d)
+                      + f" (no first-order indices: {drivers_caveat(n)})")
     md += ["", *(["![drivers](drivers.png)", ""] if n_main else [])]
     failed = by_failed_thruster(config, table)
     if failed:
@@ -582,7 +662,7 @@ def report(config: Config, table: Sequence[Row], params: Sequence[str], curve: S
     for c in config.controllers:
         md += [f"### {c.upper()}", "", "| sample_id | outcome | worst-axis late RMS | message |", "|---|---|---|---|"]
         for r in worst_cases(table, c):
-            msg = (r["message"][:90] + "...") if len(r["message"]) > 90 else r["message"]
+            msg = short_message(r["message"]).replace("|", "\\|")
             md.append(f"| {r['sample_id']} | {r['outcome']} | {_fmt_e(r['worst_late_rms'])} | {msg} |")
         md.append("")
     md += ["## Execution", "",
@@ -656,7 +736,7 @@ def write_outputs(out: Path, config: Config, samples: Sequence[Sample], records:
             w = csv.writer(f)
             w.writerow(["controller", "rank", "parameter", "sobol", "spearman"])
             for c in config.controllers:
-                w.writerows([c, i + 1, d.name, repr(d.sobol), repr(d.spearman)]
+                w.writerows([c, i + 1, d.name, _cell_x(d.sobol), repr(d.spearman)]
                             for i, d in enumerate(drivers(table, params, c)))
     (out / "report.md").write_text(report(config, table, params, curve, execution, dist))
     return table

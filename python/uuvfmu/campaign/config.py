@@ -6,9 +6,11 @@ naming the key (`perturbation.size: must be in (0, 1), got 1.5`), before anythin
 """
 from __future__ import annotations
 
+import difflib
 import math
+import re
 import tomllib
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field, fields, is_dataclass
 from pathlib import Path
 from typing import Any, cast
@@ -203,11 +205,28 @@ def _section(key: str, v: object) -> dict[str, Any]:
     return v
 
 
+def did_you_mean(name: str, known: Sequence[str]) -> str:
+    """"; did you mean `x`?" with the known names closest to `name` (difflib), or "" when none
+    is close."""
+    close = difflib.get_close_matches(name, list(known), n=3)
+    return _suggestion(close)
+
+
+def _suggestion(close: Sequence[str]) -> str:
+    if not close:
+        return ""
+    return "; did you mean " + " or ".join(f"`{x}`" for x in close) + "?"
+
+
+def _unknown_key(key: str, name: str, known: Sequence[str]) -> ConfigError:
+    return _err(key, f"unknown key (known: {', '.join(sorted(known))}){did_you_mean(name, known)}")
+
+
 def _known(prefix: str, d: Mapping[str, Any], cls: type) -> None:
-    names = {f.name for f in fields(cls)}
+    names = [f.name for f in fields(cls)]
     for k in d:
         if k not in names:
-            raise _err(f"{prefix}{k}", f"unknown key (known: {', '.join(sorted(names))})")
+            raise _unknown_key(f"{prefix}{k}", k, names)
 
 
 def from_dict(d: Mapping[str, Any]) -> Config:
@@ -225,7 +244,7 @@ def from_dict(d: Mapping[str, Any]) -> Config:
     fx = _section("fixed", d.get("fixed", {}))
     for k, v in fx.items():
         if k not in COMPONENTS:
-            raise _err(f"fixed.{k}", f"unknown key (known: {', '.join(sorted(COMPONENTS))})")
+            raise _unknown_key(f"fixed.{k}", k, COMPONENTS)
         for name, x in _section(f"fixed.{k}", v).items():
             if not isinstance(x, (bool, int, float)):
                 raise _err(f"fixed.{k}.{name}", f"must be a number or a boolean, got {x!r}")
@@ -236,7 +255,9 @@ def from_dict(d: Mapping[str, Any]) -> Config:
         raise _err("perturbation.size", f"must be in (0, 1), got {size}")
     vehicle = p.get("vehicle", list(bp.vehicle))
     if not isinstance(vehicle, list) or any(v not in VEHICLE for v in vehicle):
-        raise _err("perturbation.vehicle", f"must be a list of {', '.join(VEHICLE)}, got {vehicle!r}")
+        wrong = next((v for v in vehicle if v not in VEHICLE), None) if isinstance(vehicle, list) else None
+        hint = did_you_mean(wrong, VEHICLE) if isinstance(wrong, str) else ""
+        raise _err("perturbation.vehicle", f"must be a list of {', '.join(VEHICLE)}, got {vehicle!r}{hint}")
     perturbation = Perturbation(
         size=size,
         vehicle=tuple(vehicle),
@@ -364,6 +385,111 @@ def from_dict(d: Mapping[str, Any]) -> Config:
         perturbation=perturbation, optional=optional, curve=curve, disturbance_curve=disturbance_curve,
         fixed={k: dict(fx.get(k, {})) for k in COMPONENTS},
     )
+
+
+def check_fixed(c: Config, plant_fmu: PathArg, controller_fmu: PathArg,
+                thrusters_fmu: PathArg | None = None) -> None:
+    """Checks every `[fixed.*]` value against its FMU's model description.
+
+    A name must be a variable of the FMU that can be set (a parameter or an input, not an
+    output), its value of the variable's type (Real: a finite number; Integer: a whole number;
+    Boolean: true or false) and within the model description's min and max.
+
+    Parameters
+    ----------
+    c
+        The configuration.
+    plant_fmu, controller_fmu
+        The FMUs of `fixed.plant` and `fixed.controller`.
+    thrusters_fmu
+        The FMU of `fixed.thrusters` (None: the campaign has no thruster FMU, and `from_dict`
+        has refused a `fixed.thrusters` table).
+
+    Raises
+    ------
+    ConfigError
+        Naming the key (`fixed.plant.mass: ...`), with the nearest known names for a name the
+        FMU does not have.
+    """
+    from .. import names
+    fmu_of: dict[str, PathArg | None] = {"plant": plant_fmu, "controller": controller_fmu,
+                                         "thrusters": thrusters_fmu}
+    for comp in COMPONENTS:
+        values = c.fixed.get(comp, {})
+        fmu = fmu_of[comp]
+        if not values or fmu is None:
+            continue
+        variables = names.variables(fmu)
+        fmu_name = Path(fmu).name
+        for name, value in values.items():
+            key = f"fixed.{comp}.{name}"
+            var = variables.get(name)
+            if var is None:
+                raise _err(key, f"{fmu_name} has no variable `{name}`{_variable_suggestion(name, variables)}")
+            if var.causality == "output":
+                raise _err(key, f"`{name}` is an output of {fmu_name}: only its parameters and inputs can be set")
+            _check_fixed_value(key, f"{fmu_name}'s `{name}`", var, value)
+
+
+def _variable_suggestion(name: str, variables: Mapping[str, Any]) -> str:
+    """"; did you mean ...?" with the settable variables nearest to `name`: by spelling
+    (difflib), else those whose description has one of its words (`mass` -> `m`, "Rigid-body
+    mass"), one element per vector."""
+    settable = [n for n, v in variables.items() if v.causality != "output"]
+    close = difflib.get_close_matches(name, settable, n=3)
+    if not close:
+        words = {w for w in re.split(r"[^a-z0-9]+", name.lower()) if len(w) > 2}
+        bases: set[str] = set()
+        for n in settable:
+            base = n.split("[")[0]
+            desc = set(re.split(r"[^a-z0-9]+", (variables[n].description or "").lower()))
+            if words & desc and base not in bases:
+                close.append(n)
+                bases.add(base)
+            if len(close) == 3:
+                break
+    return _suggestion(close)
+
+
+def _check_fixed_value(key: str, what: str, var: Any, value: object) -> None:
+    """`value` of the FMI type of `var`, within its min and max (`what` names the variable)."""
+    from ..names import FLOAT_TYPES, INTEGER_TYPES
+    if var.type in FLOAT_TYPES:
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise _err(key, f"{what} is a Real: must be a finite number, got {_toml(value)}")
+    elif var.type in INTEGER_TYPES:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise _err(key, f"{what} is an Integer: must be a whole number (no decimal point), got {_toml(value)}")
+    elif var.type == "Boolean":
+        if not isinstance(value, bool):
+            raise _err(key, f"{what} is a Boolean: must be true or false, got {_toml(value)}")
+    else:
+        raise _err(key, f"{what} is of type {var.type}: a campaign sets only Real, Integer and Boolean variables")
+    if isinstance(value, bool):
+        return
+    lo = float(var.min) if var.min is not None else -math.inf
+    hi = float(var.max) if var.max is not None else math.inf
+    if not lo <= value <= hi:
+        raise _err(key, f"{what} must be {_bounds(lo, hi)} (its model description's range), got {_toml(value)}")
+
+
+# The smallest positive normal double: a model description's min of "> 0".
+_TINY = 2.2250738585072014e-308
+
+
+def _bounds(lo: float, hi: float) -> str:
+    """A range in words: "> 0" for a min of the smallest positive double, "in [lo, hi]", ...."""
+    low = "> 0" if 0 < lo <= _TINY else f">= {lo:g}"
+    if math.isinf(hi):
+        return low
+    if math.isinf(lo):
+        return f"<= {hi:g}"
+    return f"in (0, {hi:g}]" if 0 < lo <= _TINY else f"in [{lo:g}, {hi:g}]"
+
+
+def _toml(v: object) -> str:
+    """A value as the TOML file spells it."""
+    return _value(v) if isinstance(v, (bool, int, float, str, list)) else repr(v)
 
 
 def _current(c: dict[str, Any], base: Current) -> Current:
