@@ -1,21 +1,26 @@
 #!/usr/bin/env python3
-"""Build target/fmu/closed_loop_container.fmu (plant + controller in fmpy's container FMU), or
-with --thrusters target/fmu/closed_loop_thrusters_container.fmu (plant + controller +
+"""Build closed_loop_container.fmu (plant + controller in fmpy's container FMU), or
+with --thrusters closed_loop_thrusters_container.fmu (plant + controller +
 thrusters: controller tau -> thrusters tau_cmd, thrusters tau -> plant tau), or with
---tau-applied target/fmu/closed_loop_tau_applied_container.fmu (the same + thrusters tau_alloc
+--tau-applied closed_loop_tau_applied_container.fmu (the same + thrusters tau_alloc
 -> controller tau_applied, the container parameter controller.tau_applied_wired = true).
 
 Works around fmpy 0.3.32 writing FMI 2 connection types as "Real" where its container runtime
 expects "Float64" (fmpy/container_fmu/__init__.py, write_configuration, connections loop): the
 generated resources/container.json is patched inside the zip. Details and the coupling scheme
-in python/uuvfmu/container.py, the connections in python/uuvfmu/wiring.py."""
+in python/uuvfmu/container.py, the connections in python/uuvfmu/wiring.py.
+
+The FMUs: --fmu-dir, else $UUV_FMU_DIR, else target/fmu of the checkout containing the
+current directory (python/uuvfmu/fmus.py); the first line printed names them with their GUIDs.
+The output goes to --out, else the current directory (never into the FMU folder)."""
 import argparse
+import sys
 from pathlib import Path
 
 from uuvfmu import container, fmus
 
 
-def main(argv=None):
+def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--mode", type=int, default=1, help="start value of controller mode (1 FTDSMC)")
     ap.add_argument("--thrusters", action="store_true",
@@ -28,17 +33,27 @@ def main(argv=None):
                     help="also wire the thrusters' tau_alloc to the controller's tau_applied (the "
                          "container parameter controller.tau_applied_wired = true); implies --thrusters")
     ap.add_argument("--out", type=Path, default=None,
-                    help="default: target/fmu/closed_loop_container.fmu "
+                    help="default: closed_loop_container.fmu in the current directory "
                          "(--thrusters: closed_loop_thrusters_container.fmu, "
                          "--tau-applied: closed_loop_tau_applied_container.fmu)")
+    ap.add_argument("--fmu-dir", type=Path, default=None, metavar="DIR",
+                    help="the FMI 2.0 .fmu files; default: $UUV_FMU_DIR, else target/fmu of the "
+                         "checkout containing the current directory")
     a = ap.parse_args(argv)
     params = dict(kv.split("=", 1) for kv in a.thruster_param)
     thrusters = a.thrusters or bool(params) or a.tau_applied
-    out = a.out or fmus.fmu_dir() / container.container_name(thrusters, a.tau_applied)
-    print(container.build_container(fmus.plant(), fmus.controller(), out, mode=a.mode,
-                                    thrusters_fmu=fmus.thrusters() if thrusters else None,
+    out = a.out or Path.cwd() / container.container_name(thrusters, a.tau_applied)
+    try:
+        plant, ctrl = fmus.plant(a.fmu_dir), fmus.controller(a.fmu_dir)
+        thr = fmus.thrusters(a.fmu_dir) if thrusters else None
+    except fmus.NotFoundError as e:
+        print(f"build_container.py: {e}", file=sys.stderr)
+        return 2
+    print(fmus.describe([plant, ctrl] + ([thr] if thr else [])), flush=True)
+    print(container.build_container(plant, ctrl, out, mode=a.mode, thrusters_fmu=thr,
                                     thruster_params=params, tau_applied=a.tau_applied))
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

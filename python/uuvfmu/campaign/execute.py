@@ -42,25 +42,33 @@ from typing import Any
 
 import numpy as np
 
-from .. import AXES, REPO, PathArg
+from .. import AXES, PathArg, fmus
 from .config import Config
 
 Record = dict[str, Any]
 Request = dict[str, Any]
 
-WORKER_PROGRAM = "uuv-campaign-worker"
+WORKER_PROGRAM = fmus.WORKER_PROGRAM
 METRICS = ("late_rms", "late_max_abs_error", "settling_time", "max_abs_tau", "total_variation")
 # A run with the thruster FMU: uuv_master::campaign::ThrusterMetrics (results.thruster_metrics).
 THRUSTER_METRICS = ("max_abs_thrust", "energy", "min_alpha")
 
 
 def worker_program() -> Path:
-    """The Rust worker: $UUV_CAMPAIGN_WORKER, else target/release/uuv-campaign-worker."""
-    p = Path(os.environ.get("UUV_CAMPAIGN_WORKER", REPO / "target" / "release" / WORKER_PROGRAM))
-    if not p.is_file():
-        raise FileNotFoundError(f"{p} does not exist: run scripts/campaign, or build it with "
-                                f"`cargo build --release -p uuv-master --bin {WORKER_PROGRAM}`")
-    return p
+    """The Rust worker program, by the lookup rule of `uuvfmu.fmus.locate_worker`.
+
+    Returns
+    -------
+    Path
+        $UUV_CAMPAIGN_WORKER, else the current directory's checkout's
+        target/release/uuv-campaign-worker, else its target/debug/ one.
+
+    Raises
+    ------
+    uuvfmu.fmus.NotFoundError
+        A FileNotFoundError naming the paths tried and how to build the program.
+    """
+    return fmus.locate_worker().path
 
 
 @dataclass(frozen=True)
