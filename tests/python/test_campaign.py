@@ -128,25 +128,72 @@ def test_resume_after_an_interruption_recomputes_nothing_finished(reference, tmp
     assert run_campaign(None, out, resume=True, progress=False).computed == 0
 
 
-def test_ctrl_c_stops_the_command_cleanly_and_resume_continues(tmp_path):
+HOLD = 3.0      # [s] the gated worker's wait before each run after its first
+
+
+GATE = """#!{python}
+# A campaign worker that answers its first request at once and every later one only after
+# {hold} s, through the real worker: after its first run is recorded the campaign cannot finish
+# for {hold} s per run left, and a held run still ends, so the cluster closes as usual.
+import subprocess, sys, time
+real = subprocess.Popen([{worker!r}, *sys.argv[1:]], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+first = True
+for line in sys.stdin:
+    if not first:
+        time.sleep({hold})
+    first = False
+    real.stdin.write(line)
+    real.stdin.flush()
+    sys.stdout.write(real.stdout.readline())
+    sys.stdout.flush()
+real.stdin.close()
+real.wait()
+"""
+
+
+def _gated_worker(real: Path, path: Path) -> Path:
+    """A worker program (UUV_CAMPAIGN_WORKER) running `real`, holding every run after its
+    first for HOLD seconds."""
+    path.write_text(GATE.format(python=sys.executable, worker=str(real), hold=HOLD))
+    path.chmod(0o755)
+    return path
+
+
+def test_ctrl_c_stops_the_command_cleanly_and_resume_continues(tmp_path, campaign_worker):
+    # One worker, one run per chunk, every run after the first held for HOLD s: the SIGINT,
+    # sent once the first run is in runs.jsonl, finds the campaign running unless it takes
+    # 9 HOLD = 27 s to arrive. The resume runs the real worker.
     out = tmp_path / "c"
-    cfg_file = cfg.write(Config(samples=10, t_end=50.0, chunk=1, controllers=("ftdsmc",),
+    tmp = tmp_path / "tmp"      # the payload folders and Dask's scratch space go here
+    tmp.mkdir()
+    cfg_file = cfg.write(Config(samples=10, t_end=10.0, chunk=1, controllers=("ftdsmc",),
                                 curve=cfg.Curve(samples=0), disturbance_curve=NO_DC), tmp_path / "c.toml")
     cmd = [sys.executable, "-m", "uuvfmu.cli", "campaign", "--config", str(cfg_file), "--out", str(out),
            "--workers", "1", "--no-progress"]
-    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 120
-    while not (out / "runs.jsonl").is_file() or not (out / "runs.jsonl").read_text().strip():
-        assert p.poll() is None and time.monotonic() < deadline, p.communicate()
-        time.sleep(0.02)
-    p.send_signal(signal.SIGINT)
-    _, err = p.communicate(timeout=60)
+    gated = dict(os.environ, TMPDIR=str(tmp),
+                 UUV_CAMPAIGN_WORKER=str(_gated_worker(campaign_worker, tmp_path / "gated-worker")))
+    # SIGINT at its default in the command: a Python started with SIGINT ignored (as a shell
+    # starts a background job) keeps ignoring it and would never see the Ctrl-C.
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=gated,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    try:
+        deadline = time.monotonic() + 120
+        while not (out / "runs.jsonl").is_file() or not (out / "runs.jsonl").read_text().endswith("\n"):
+            assert p.poll() is None and time.monotonic() < deadline, p.communicate()
+            time.sleep(0.02)
+        p.send_signal(signal.SIGINT)
+        _, err = p.communicate(timeout=60)
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.communicate()
     assert p.returncode == 130, err
     assert "interrupted" in err and "--resume" in err
     n = len(read_records(out / "runs.jsonl"))
     assert 0 < n < 10
     r = subprocess.run([sys.executable, "-m", "uuvfmu.cli", "campaign", "--out", str(out), "--resume",
-                        "--workers", "1", "--no-progress"], capture_output=True, text=True, timeout=300)
+                        "--workers", "1", "--no-progress"], capture_output=True, text=True, timeout=300,
+                       env=dict(os.environ, TMPDIR=str(tmp), UUV_CAMPAIGN_WORKER=str(campaign_worker)))
     assert r.returncode == 0, r.stderr
     assert f"({10 - n} computed now" in r.stdout
     assert len((out / "runs.jsonl").read_text().splitlines()) == 10
