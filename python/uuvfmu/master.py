@@ -32,6 +32,16 @@ run equals the FMI 2.0 run of the same FMUs bit for bit; a plant of one version 
 controller of the other also work. fmpy raises FMICallException for any status above warning
 (an FMI 3.0 discard included: fmpy does not return the out-arguments then).
 
+A discarded step (status Discard: the plant at its pitch limit, i.e. the vehicle capsized, or a
+step outside another validity bound) ends the run where it happened, and is no error of the
+caller: run_closed_loop returns the samples t_0..t_k read before the discarded doStep(t_k, h),
+with Result.ended saying when, which FMU, its status and the message it logged (RunEnd), or,
+with on_discard="raise", raises StepDiscarded (an FMICallException with status 2), as it did
+before. An Error or Fatal status always raises FMICallException. Each instance's log messages
+of status Discard and above are kept for that message: FMI 2.0 through the one logger proxy
+(by instance name; every message still printed, as fmpy prints them), FMI 3.0 through a
+logger of its own with loggingOn = true (only Error and Fatal printed, as with logging off).
+
 Speed: each FMU is extracted once per process; the value-reference lists are precomputed and
 ordered so that one get/set call per FMU and direction moves all vectors through preallocated
 ctypes buffers (the plant output buffer is passed unchanged as the controller's input buffer,
@@ -57,7 +67,7 @@ from fmpy import extract
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Real, fmi2True,
                        fmi2ValueReference, printLogMessage)
-from fmpy.fmi1 import calloc, free
+from fmpy.fmi1 import FMICallException, calloc, free
 from fmpy.logging import addLoggerProxy
 from fmpy.fmi3 import FMU3Slave, fmi3Boolean, fmi3Float64, fmi3ValueReference
 
@@ -103,7 +113,20 @@ def extracted(fmu_path: PathArg) -> str:
 # leaves it dangling when it returns, so an FMU that logs through fmpy's default callbacks
 # afterwards crashes the process. Our instances get callbacks of their own, and the proxy is
 # pointed back at a logger that lives as long as the process before each instantiation.
-_FMI2_LOGGER = fmi2CallbackLoggerTYPE(printLogMessage)
+# Every message is printed as fmpy prints it; an instance opened with a `log` sink (open_slave)
+# also gets its own messages, by instance name.
+_FMI2_SINKS: dict[bytes, Callable[[int, str], None]] = {}
+
+
+def _fmi2_log(env: object, instance: bytes | None, status: int, category: bytes | None,
+              message: bytes | None) -> None:
+    printLogMessage(env, instance, status, category, message)
+    sink = _FMI2_SINKS.get(instance or b"")
+    if sink is not None:
+        sink(int(status), (message or b"").decode("utf-8", "replace"))
+
+
+_FMI2_LOGGER = fmi2CallbackLoggerTYPE(_fmi2_log)
 _FMI2_CALLBACKS = fmi2CallbackFunctions()
 _FMI2_CALLBACKS.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
 _FMI2_CALLBACKS.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
@@ -115,15 +138,42 @@ def _fmi2_callbacks() -> fmi2CallbackFunctions:
     return _FMI2_CALLBACKS
 
 
-def open_slave(fmu_path: PathArg, instance_name: str) -> FMU2Slave | FMU3Slave:
-    """An instantiated FMU2Slave or FMU3Slave, by the FMU's fmiVersion."""
+def open_slave(fmu_path: PathArg, instance_name: str,
+               log: Callable[[int, str], None] | None = None) -> FMU2Slave | FMU3Slave:
+    """An instantiated FMU2Slave or FMU3Slave, by the FMU's fmiVersion.
+
+    Parameters
+    ----------
+    fmu_path, instance_name
+        The FMU and the name of its instance.
+    log
+        Optional log(status, message) for every message the instance logs. FMI 2.0: the messages
+        are printed as before, and also given to `log`; FMI 3.0: the instance is created with
+        loggingOn = true, its Error and Fatal messages are printed (what it reports with
+        logging off) and all go to `log`. Without it, FMI 3.0 logging stays off.
+    """
     md = names.model_description(fmu_path)
     cls = FMU3Slave if names.is_fmi3(fmu_path) else FMU2Slave
     slave = cls(guid=md.guid, unzipDirectory=extracted(fmu_path),
                 modelIdentifier=md.coSimulation.modelIdentifier, instanceName=instance_name)
     if cls is FMU3Slave:
-        slave.instantiate(visible=False, loggingOn=False, eventModeUsed=False, earlyReturnAllowed=False)
+        if log is None:
+            slave.instantiate(visible=False, loggingOn=False, eventModeUsed=False, earlyReturnAllowed=False)
+        else:
+            sink = log
+
+            def log3(env: object, status: int, category: bytes | None, message: bytes | None) -> None:
+                text = (message or b"").decode("utf-8", "replace")
+                if status >= 3:
+                    print(f"[{('OK', 'WARNING', 'DISCARD', 'ERROR', 'FATAL', 'PENDING')[min(status, 5)]}] {text}")
+                sink(int(status), text)
+            slave.instantiate(visible=False, loggingOn=True, eventModeUsed=False, earlyReturnAllowed=False,
+                              logMessage=log3)
     else:
+        if log is None:
+            _FMI2_SINKS.pop(instance_name.encode("utf-8"), None)
+        else:
+            _FMI2_SINKS[instance_name.encode("utf-8")] = log
         slave.instantiate(callbacks=_fmi2_callbacks())
     return slave
 
@@ -177,15 +227,65 @@ def check_step_out_arguments(instance: str, t: float, h: float, event_handling_n
             f"False, {t + h!r})")
 
 
+class StepDiscarded(FMICallException):
+    """A doStep returned Discard (status 2): the FMU could not complete the step from `time`
+    (e.g. the plant at its pitch limit: the vehicle capsized). An FMICallException with the
+    same text and status as fmpy's, plus which instance, when, and the message it logged."""
+
+    def __init__(self, function: str, status: int, instance: str, time: float, h: float,
+                 message: str) -> None:
+        super().__init__(function, status)
+        self.instance, self.time, self.h, self.message = instance, time, h, message
+
+
+STATUS_NAMES = ("ok", "warning", "discard", "error", "fatal", "pending")
+
+
+@dataclass(frozen=True)
+class RunEnd:
+    """Where and why a run stopped before t_end: the step doStep(time, h) of `instance` returned
+    `status` ("discard"), with the message it logged ("" if it logged none); the run's last
+    sample is the one at `time`, read before that step."""
+    time: float
+    h: float
+    instance: str             # "plant", "controller" or "thrusters"
+    function: str             # "fmi2DoStep" or "fmi3DoStep"
+    status: str
+    message: str
+
+    @property
+    def reason(self) -> str:
+        """One line: which FMU, which call, its status and message."""
+        if self.message:
+            return f"{self.instance}: {self.status} at t = {self.time:.6g} s: {self.message}"
+        return f"{self.instance}: {self.function}(t = {self.time:.6g} s, h = {self.h:g} s) returned {self.status}"
+
+    @classmethod
+    def of(cls, e: StepDiscarded) -> RunEnd:
+        return cls(time=e.time, h=e.h, instance=e.instance, function=e.function,
+                   status=STATUS_NAMES[e.status] if 0 <= e.status < len(STATUS_NAMES) else str(e.status),
+                   message=e.message)
+
+
 class _Slave:
     """The loop's view of one FMU: initialize it, then get/set callables over preallocated
-    buffers (one FMI call each) and a step callable; a subclass per FMI version."""
+    buffers (one FMI call each) and a step callable; a subclass per FMI version. The last
+    message it logged with status Discard or above is `last_message` ("" before any)."""
 
     fmi_version = ""
 
     def __init__(self, fmu_path: str, instance_name: str) -> None:
         self.fmu, self.name = fmu_path, instance_name
-        self.slave = open_slave(fmu_path, instance_name)
+        self.last_message = ""
+        self.slave = open_slave(fmu_path, instance_name, self._log)
+
+    def _log(self, status: int, message: str) -> None:
+        if status >= 2:
+            self.last_message = message
+
+    def _discarded(self, e: FMICallException, tk: float, h: float) -> StepDiscarded:
+        """fmpy's exception `e` of a discarded doStep(tk, h), with this instance's message."""
+        return StepDiscarded(e.function, e.status, self.name, tk, h, self.last_message)
 
     def initialize(self, t_end: float, values: Mapping[str, Value]) -> None:
         raise NotImplementedError
@@ -267,7 +367,12 @@ class _Fmi2Slave(_Slave):
         do_step, c = self.slave.fmi2DoStep, self.slave.component
 
         def step(tk: float) -> None:
-            do_step(c, tk, h, fmi2True)
+            try:
+                do_step(c, tk, h, fmi2True)
+            except FMICallException as e:
+                if e.status != 2:
+                    raise
+                raise self._discarded(e, tk, h) from None
         return step
 
 
@@ -311,7 +416,12 @@ class _Fmi3Slave(_Slave):
         refs = (ctypes.byref(event), ctypes.byref(terminate), ctypes.byref(early), ctypes.byref(last))
 
         def step(tk: float) -> None:
-            do_step(c, tk, h, True, *refs)
+            try:
+                do_step(c, tk, h, True, *refs)
+            except FMICallException as e:
+                if e.status != 2:
+                    raise
+                raise self._discarded(e, tk, h) from None
             if event.value or terminate.value or early.value or last.value != tk + h:
                 check_step_out_arguments(name, tk, h, event.value, terminate.value, early.value, last.value)
         return step
@@ -349,11 +459,28 @@ class Result:
     # the controller's error of the measured eta, e_true = eta - eta_d that of the vehicle
     eta_meas: np.ndarray = field(default_factory=lambda: np.empty((0, N_AXES)))
     e_true: np.ndarray = field(default_factory=lambda: np.empty((0, N_AXES)))
+    # None when the run reached t_end; else where and why it stopped (a discarded step): every
+    # signal then ends at the sample t = ended.time, read before that step, and the metrics
+    # are NaN (as the campaign's for a run that does not end ok)
+    ended: RunEnd | None = None
+
+    @property
+    def end_time(self) -> float | None:
+        """The time of the last sample of a run that stopped before t_end (None if it did not)."""
+        return None if self.ended is None else self.ended.time
+
+    @property
+    def end_reason(self) -> str | None:
+        """Why a run stopped before t_end (RunEnd.reason; None if it did not)."""
+        return None if self.ended is None else self.ended.reason
 
 
 def _split_params(params: Mapping[str, Value | dict[str, Value]] | None) -> dict[str, Params]:
     """Accept {'plant': {...}, 'controller': {...}} and/or {'plant.x': v, 'controller.y': v}."""
     out: dict[str, Params] = {"plant": {}, "controller": {}}
+    if params is not None and not isinstance(params, Mapping):
+        raise ValueError(f"params = {params!r}: a mapping {{'plant': {{...}}, 'controller': {{...}}}} "
+                         f"or {{'plant.<name>': value, ...}}")
     for k, v in (params or {}).items():
         if k in out and isinstance(v, dict):
             out[k].update(v)
@@ -361,8 +488,78 @@ def _split_params(params: Mapping[str, Value | dict[str, Value]] | None) -> dict
             comp, nm = k.split(".", 1)
             out[comp][nm] = cast(Value, v)     # a 'component.name' key takes one value
         else:
-            raise KeyError(f"parameter '{k}': use 'plant.<name>' / 'controller.<name>'")
+            raise ValueError(f"params: key '{k}': use 'plant.<name>' / 'controller.<name>', or "
+                             f"'plant' / 'controller' with a dict")
     return out
+
+
+ON_DISCARD = ("truncate", "raise")
+COUPLINGS = ("gauss-seidel", "jacobi")
+MODES = {1: "FTDSMC", 2: "PD"}
+
+
+def _real(name: str, value: object) -> float:
+    """`value` as a float: a real number (not a bool), finite; ValueError naming `name` otherwise."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) \
+            or not math.isfinite(float(value)):
+        raise ValueError(f"{name} = {value!r}: must be a finite number")
+    return float(value)
+
+
+def check_arguments(mode: int, t_end: float, h: float, coupling: str = "gauss-seidel",
+                    progress_every: float = 10.0, thrusters: bool = False, tau_applied: bool = False,
+                    on_discard: str = "truncate") -> int:
+    """Check run_closed_loop's arguments (ValueError naming the argument and its value); returns
+    the number of steps N = t_end / h.
+
+    Parameters
+    ----------
+    mode : 1 (FTDSMC) or 2 (PD).
+    t_end, h : finite, h > 0, t_end >= h and a whole number of steps (|N h - t_end| <= 1e-9
+        t_end, the campaign's rule: the FMUs' stop time is t_end, the last step ends at N h).
+    coupling : one of COUPLINGS.
+    progress_every : finite, > 0.
+    thrusters, tau_applied : whether thrusters_fmu and tau_applied were given: tau_applied
+        needs the thrusters.
+    on_discard : one of ON_DISCARD.
+    """
+    if isinstance(mode, bool) or not isinstance(mode, (int, np.integer)) or int(mode) not in MODES:
+        raise ValueError(f"mode = {mode!r}: must be 1 (FTDSMC) or 2 (PD)")
+    h = _real("h", h)
+    if h <= 0:
+        raise ValueError(f"h = {h!r}: the communication step must be > 0")
+    t_end = _real("t_end", t_end)
+    if t_end < h:
+        raise ValueError(f"t_end = {t_end!r}: must be at least one step (h = {h!r})")
+    n = int(round(t_end / h))
+    if abs(n * h - t_end) > 1e-9 * t_end:
+        raise ValueError(f"t_end = {t_end!r}: not a whole number of steps h = {h!r} "
+                         f"({t_end / h!r} steps)")
+    if coupling not in COUPLINGS:
+        raise ValueError(f"coupling = {coupling!r}: must be one of {', '.join(map(repr, COUPLINGS))}")
+    if _real("progress_every", progress_every) <= 0:
+        raise ValueError(f"progress_every = {progress_every!r}: must be > 0")
+    wiring.check_tau_applied(thrusters, tau_applied, "tau_applied", "thrusters_fmu")
+    if on_discard not in ON_DISCARD:
+        raise ValueError(f"on_discard = {on_discard!r}: must be one of {', '.join(map(repr, ON_DISCARD))}")
+    return n
+
+
+def _expand(fmu_path: str, values: Mapping[str, Value], argument: str) -> dict[str, Value]:
+    """scenario.expand, an unknown name or a bad value a ValueError naming `argument`."""
+    from . import scenario as sc
+    try:
+        return sc.expand(fmu_path, values)
+    except (KeyError, TypeError, ValueError) as e:
+        text = e.args[0] if isinstance(e, KeyError) and e.args else str(e)
+        raise ValueError(f"{argument}: {text}") from None
+
+
+def _fmu_argument(name: str, value: PathArg) -> str:
+    """The path of an FMU argument; ValueError naming it when it is no file."""
+    if not isinstance(value, (str, Path)) or not Path(value).is_file():
+        raise ValueError(f"{name} = {str(value)!r}: no such FMU file")
+    return str(value)
 
 
 def run_closed_loop(plant_fmu: PathArg, controller_fmu: PathArg, mode: int, t_end: float = 100.0, h: float = 1e-3,
@@ -371,7 +568,8 @@ def run_closed_loop(plant_fmu: PathArg, controller_fmu: PathArg, mode: int, t_en
                     scenario: bool = True, coupling: str = "gauss-seidel",
                     thrusters_fmu: PathArg | None = None,
                     thruster_params: Mapping[str, Value] | None = None,
-                    measured: bool = False, tau_applied: bool = False) -> Result:
+                    measured: bool = False, tau_applied: bool = False,
+                    on_discard: str = "truncate") -> Result:
     """Run the closed loop plant+controller with fmpy's FMU2Slave (FMI 2.0 FMUs) or FMU3Slave
     (FMI 3.0 FMUs, e.g. target/fmu/fmi3/*.fmu), chosen per FMU by its fmiVersion.
 
@@ -386,7 +584,7 @@ def run_closed_loop(plant_fmu: PathArg, controller_fmu: PathArg, mode: int, t_en
     libcosim's exchange: libcosim and fmpy.ssp give the controller the tau_alloc of the
     previous command (uuvfmu.cosim).
     thrusters_fmu: put the thruster FMU between them (controller tau -> thrusters tau_cmd,
-    thrusters tau -> plant tau), with `thruster_params`.
+    thrusters tau -> plant tau), with `thruster_params` (ignored without `thrusters_fmu`).
     measured: give the controller the plant's eta_meas, eta_dot_meas, eta_ddot_meas (its
     measurement noise and bias, docs/MODEL.md) instead of the true eta, eta_dot, eta_ddot; the
     metrics are then those of the vehicle's true error e_true.
@@ -395,26 +593,49 @@ def run_closed_loop(plant_fmu: PathArg, controller_fmu: PathArg, mode: int, t_en
     "Failures") and initialize the controller with wiring.controller_parameters(tau_applied=True)
     (tau_applied_wired = true, over any value of `params`); Result.tau_alloc records what the
     controller got.
+    on_discard: what a discarded step does (an FMU's doStep returning Discard, e.g. the plant at
+    its pitch limit: the vehicle capsized). "truncate" (default): the run ends there and the
+    Result holds the samples t_0..t_k read before the discarded doStep(t_k, h), with
+    Result.ended (RunEnd: the time t_k, the FMU, its status and logged message; end_time,
+    end_reason) and NaN metrics. "raise": StepDiscarded (an FMICallException with status 2, as
+    fmpy raises it) and no Result. A run that reaches t_end has ended = None and is the same
+    either way. An Error or Fatal status raises FMICallException either way.
+
+    Raises
+    ------
+    ValueError
+        A bad argument, named with its value (check_arguments; an unknown parameter name in
+        `params` or `thruster_params`; an FMU path that is no file; `measured` with a plant
+        that has no measured outputs).
+    fmpy.fmi1.FMICallException
+        An FMU call returned Error or Fatal (or, with on_discard="raise", Discard).
     """
-    if coupling not in ("gauss-seidel", "jacobi"):
-        raise ValueError(coupling)
-    wiring.check_tau_applied(thrusters_fmu is not None, tau_applied, "tau_applied", "thrusters_fmu")
+    n_steps = check_arguments(mode, t_end, h, coupling, progress_every, thrusters_fmu is not None,
+                              tau_applied, on_discard)
     from . import scenario as sc
 
-    plant_fmu, controller_fmu = str(plant_fmu), str(controller_fmu)
+    plant_fmu = _fmu_argument("plant_fmu", plant_fmu)
+    controller_fmu = _fmu_argument("controller_fmu", controller_fmu)
+    if thrusters_fmu is not None:
+        thrusters_fmu = _fmu_argument("thrusters_fmu", thrusters_fmu)
+    if measured:
+        vs = names.variables(plant_fmu)
+        missing = [b for b in wiring.MEASURED if b not in vs and f"{b}[1]" not in vs]
+        if missing:
+            raise ValueError(f"measured = True: the plant FMU {Path(plant_fmu).name} has no "
+                             f"{', '.join(missing)}")
     extra = _split_params(params)
     if scenario:
         pv = sc.scenario_params(plant_fmu, controller_fmu, mode=mode)
     else:
         pv = {"plant": {}, "controller": sc.expand(controller_fmu, {"mode": mode})}
-    pv["plant"].update(sc.expand(plant_fmu, extra["plant"]))
-    pv["controller"].update(sc.expand(controller_fmu, extra["controller"]))
+    pv["plant"].update(_expand(plant_fmu, extra["plant"], "params['plant']"))
+    pv["controller"].update(_expand(controller_fmu, extra["controller"], "params['controller']"))
     pv["controller"].update(sc.expand(controller_fmu, wiring.controller_parameters(tau_applied)))
+    thr_values = (_expand(str(thrusters_fmu), dict(thruster_params or {}), "thruster_params")
+                  if thrusters_fmu is not None else {})
 
-    n_steps = int(round(t_end / h))
     n = N_AXES
-    t = np.arange(n_steps + 1, dtype=float) * h
-
     slaves: list[_Slave] = []
     try:
         plant = _adapter(plant_fmu, "plant")
@@ -428,13 +649,13 @@ def run_closed_loop(plant_fmu: PathArg, controller_fmu: PathArg, mode: int, t_en
         plant.initialize(t_end, pv["plant"])
         ctrl.initialize(t_end, pv["controller"])
         if thr is not None:
-            thr.initialize(t_end, sc.expand(thr.fmu, dict(thruster_params or {})))
-        rec_p, rec_c, rec_t, rec_a, wall = _loop_recorded(plant, ctrl, n_steps, h, coupling == "jacobi", progress,
-                                                          progress_every, thr,
-                                                          PLANT_OUTPUTS_MEASURED if measured
-                                                          else PLANT_OUTPUTS, tau_applied)
-        for sl in slaves:
-            sl.terminate()
+            thr.initialize(t_end, thr_values)
+        rec = _loop_until(plant, ctrl, n_steps, h, coupling == "jacobi", progress, progress_every, thr,
+                          PLANT_OUTPUTS_MEASURED if measured else PLANT_OUTPUTS, tau_applied,
+                          stop_on_discard=on_discard == "truncate")
+        if rec.ended is None:
+            for sl in slaves:
+                sl.terminate()
     finally:
         for sl in slaves:
             try:
@@ -442,14 +663,17 @@ def run_closed_loop(plant_fmu: PathArg, controller_fmu: PathArg, mode: int, t_en
             except Exception:
                 pass
 
+    rec_p, rec_c, rec_t, rec_a = rec.plant, rec.controller, rec.thrusters, rec.allocated
+    t = np.arange(len(rec_p), dtype=float) * h
     versions = {plant.fmi_version, ctrl.fmi_version}
     eta_at = 4 * n if measured else 0      # the true eta, eta_dot in the recorded block
     r = Result(mode=mode, h=h, t=t,
                eta=rec_p[:, eta_at:eta_at + n], eta_dot=rec_p[:, eta_at + n:eta_at + 2 * n],
                nu=rec_p[:, 3 * n:4 * n],
                tau=rec_c[:, 0:n], e=rec_c[:, n:2 * n], s=rec_c[:, 2 * n:3 * n], eta_d=rec_c[:, 3 * n:4 * n],
-               wall_time=wall,
-               fmi_version=plant.fmi_version if len(versions) == 1 else f"{plant.fmi_version}/{ctrl.fmi_version}")
+               wall_time=rec.wall_time,
+               fmi_version=plant.fmi_version if len(versions) == 1 else f"{plant.fmi_version}/{ctrl.fmi_version}",
+               ended=rec.ended)
     if rec_t is not None:
         r.tau_applied, r.thrust = rec_t[:, 0:n], rec_t[:, n:n + 8]
         r.power, r.alpha = rec_t[:, n + 8], rec_t[:, n + 9]
@@ -458,7 +682,10 @@ def run_closed_loop(plant_fmu: PathArg, controller_fmu: PathArg, mode: int, t_en
     if measured:
         r.eta_meas = rec_p[:, 0:n]
         r.e_true = tracking_error(r.eta, r.eta_d)
-    r.metrics = metrics(r.t, r.e_true if measured else r.e, r.tau, t_end=t_end)
+    if r.ended is None:
+        r.metrics = metrics(r.t, r.e_true if measured else r.e, r.tau, t_end=t_end)
+    else:
+        r.metrics = {k: np.full(n, math.nan) for k in METRIC_NAMES}
     return r
 
 
@@ -499,6 +726,32 @@ def _loop_recorded(plant: _Slave, ctrl: _Slave, n_steps: int, h: float, jacobi: 
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, np.ndarray | None, float]:
     """`_loop`, also returning, after the thruster outputs, the thrusters' tau_alloc set as
     the controller's tau_applied at t_0..t_N (None without `tau_applied`)."""
+    rec = _loop_until(plant, ctrl, n_steps, h, jacobi, progress, progress_every, thr, plant_outputs,
+                      tau_applied, stop_on_discard=False)
+    return rec.plant, rec.controller, rec.thrusters, rec.allocated, rec.wall_time
+
+
+@dataclass
+class _Recorded:
+    """What `_loop_until` recorded: one row per sample t_0..t_N (t_0..t_k when ended)."""
+    plant: np.ndarray
+    controller: np.ndarray
+    thrusters: np.ndarray | None
+    allocated: np.ndarray | None
+    wall_time: float
+    ended: RunEnd | None = None
+
+
+def _loop_until(plant: _Slave, ctrl: _Slave, n_steps: int, h: float, jacobi: bool,
+                progress: Callable[[float, float], object] | None,
+                progress_every: float,
+                thr: _Slave | None = None,
+                plant_outputs: Sequence[str] = PLANT_OUTPUTS,
+                tau_applied: bool = False,
+                stop_on_discard: bool = False) -> _Recorded:
+    """The loop of `_loop_recorded`. stop_on_discard: a discarded doStep(t_k, h) (StepDiscarded)
+    ends the loop instead of raising; the samples are then t_0..t_k (those of t_k were read
+    before the step) and `ended` says where and why."""
     if tau_applied and thr is None:
         raise ValueError("tau_applied: the tau_applied wiring needs the thrusters (thr)")
     n = N_AXES
@@ -555,6 +808,7 @@ def _loop_recorded(plant: _Slave, ctrl: _Slave, n_steps: int, h: float, jacobi: 
             t_step(tk)
 
     every = max(1, int(round(progress_every / h)))
+    ended: RunEnd | None = None
     wall0 = _time.perf_counter()
     for k in range(n_steps):
         tk = k * h
@@ -568,15 +822,24 @@ def _loop_recorded(plant: _Slave, ctrl: _Slave, n_steps: int, h: float, jacobi: 
         actuate(tk)                         # 3. tau_k (first 5 entries) on the plant, or
                                             #    on the thrusters (their tau_alloc on the
                                             #    controller) and their tau on the plant
-        p_step(tk)                          #    plant t_k -> t_k + h
-        c_step(tk)                          # 4. controller t_k -> t_k + h
-        step_thrusters(tk)                  #    (thrusters t_k -> t_k + h)
+        try:
+            p_step(tk)                      #    plant t_k -> t_k + h
+            c_step(tk)                      # 4. controller t_k -> t_k + h
+            step_thrusters(tk)              #    (thrusters t_k -> t_k + h)
+        except StepDiscarded as e:
+            if not stop_on_discard:
+                raise
+            ended = RunEnd.of(e)            # the buffers still hold the values of t_k
         rec_p[k] = p_arr
         rec_c[k] = c_arr
         if thr is not None:
             rec_t[k] = t_arr
             if tau_applied:
                 rec_a[k] = a_arr
+        if ended is not None:
+            m = k + 1
+            return _Recorded(rec_p[:m].copy(), rec_c[:m].copy(), rec_t[:m].copy() if thr is not None else None,
+                             rec_a[:m].copy() if tau_applied else None, _time.perf_counter() - wall0, ended)
         if progress is not None and (k + 1) % every == 0:
             progress((k + 1) * h, _time.perf_counter() - wall0)
     # the sample at t_N: steps 1-2 only
@@ -586,13 +849,13 @@ def _loop_recorded(plant: _Slave, ctrl: _Slave, n_steps: int, h: float, jacobi: 
     rec_p[n_steps] = p_arr
     rec_c[n_steps] = c_arr
     if thr is None:
-        return rec_p, rec_c, None, None, _time.perf_counter() - wall0
+        return _Recorded(rec_p, rec_c, None, None, _time.perf_counter() - wall0)
     command()
     rec_t[n_steps] = t_arr
     if not tau_applied:
-        return rec_p, rec_c, rec_t, None, _time.perf_counter() - wall0
+        return _Recorded(rec_p, rec_c, rec_t, None, _time.perf_counter() - wall0)
     rec_a[n_steps] = a_arr
-    return rec_p, rec_c, rec_t, rec_a, _time.perf_counter() - wall0
+    return _Recorded(rec_p, rec_c, rec_t, rec_a, _time.perf_counter() - wall0)
 
 
 # ---------------------------------------------------------------------------------------- metrics
@@ -624,9 +887,26 @@ def settling_time(t: np.ndarray, e: np.ndarray, band: float = SETTLE_BAND) -> np
     return out
 
 
+METRIC_NAMES = ("late_rms", "settling_time", "max_abs_tau", "total_variation")
+
+
 def metrics(t: np.ndarray, e: np.ndarray, tau: np.ndarray, t_end: float | None = None) -> dict[str, np.ndarray]:
     """Per-axis metrics of a run: late_rms (over t >= t_end / 2; default: late_rms's),
-    settling_time, max_abs_tau and total_variation (of tau)."""
+    settling_time, max_abs_tau and total_variation (of tau), keyed by METRIC_NAMES.
+
+    Raises
+    ------
+    ValueError
+        t not a non-empty vector, e or tau not one row per sample of t, t_end not finite > 0.
+    """
+    t, e, tau = np.asarray(t), np.asarray(e), np.asarray(tau)
+    if t.ndim != 1 or len(t) == 0:
+        raise ValueError(f"t: must be a non-empty vector, got shape {t.shape}")
+    for name, x in (("e", e), ("tau", tau)):
+        if x.ndim != 2 or len(x) != len(t):
+            raise ValueError(f"{name}: must have one row per sample of t ({len(t)}), got shape {x.shape}")
+    if t_end is not None and (not math.isfinite(t_end) or t_end <= 0):
+        raise ValueError(f"t_end = {t_end!r}: must be finite and > 0")
     t_from = 0.5 * t_end if t_end is not None else None
     return {
         "late_rms": late_rms(t, e, t_from),

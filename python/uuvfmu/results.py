@@ -2,11 +2,13 @@
 from __future__ import annotations
 
 import csv
+import json
+import textwrap
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from types import ModuleType
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -24,13 +26,65 @@ def csv_header() -> list[str]:
     return ["t"] + [f"{b}_{i + 1}" for b in CSV_BLOCKS for i in range(N_AXES)]
 
 
+def _check_blocks(r: Result, blocks: Sequence[str]) -> None:
+    """ValueError naming the first of `blocks` that is not one row of N_AXES per sample of r.t."""
+    for b in blocks:
+        x = np.asarray(getattr(r, b))
+        if x.shape != (len(r.t), N_AXES):
+            raise ValueError(f"r.{b}: must have shape ({len(r.t)}, {N_AXES}) (one row per sample of r.t), "
+                             f"got {x.shape}")
+
+
 def write_csv(path: PathArg, r: Result) -> Path:
     """Columns t, eta_d_i, eta_i, e_i, tau_i, s_i, nu_i (i = 1..5), as uuv::sim::SimResult::to_csv;
-    full double precision."""
+    full double precision. A run that stopped before t_end (r.ended) has its samples up to
+    r.end_time; write_end records why."""
     path = Path(path)
+    _check_blocks(r, CSV_BLOCKS)
     data = np.column_stack([r.t] + [getattr(r, b) for b in CSV_BLOCKS])
     np.savetxt(path, data, delimiter=",", header=",".join(csv_header()), comments="", fmt="%.17g")
     return path
+
+
+def end_record(r: Result) -> dict[str, object]:
+    """How a run ended, for write_end: `reached_t_end`, `samples`, `last_time` (of the last
+    sample) and `end` (None, or the RunEnd's time, h, instance, function, status, message and
+    reason)."""
+    end: dict[str, object] | None = None
+    if r.ended is not None:
+        end = {**asdict(r.ended), "reason": r.ended.reason}
+    return {"reached_t_end": r.ended is None, "samples": int(len(r.t)),
+            "last_time": float(r.t[-1]) if len(r.t) else None, "end": end}
+
+
+def write_end(path: PathArg, r: Result) -> Path:
+    """end_record(r) as a JSON file."""
+    path = Path(path)
+    path.write_text(json.dumps(end_record(r), indent=2) + "\n")
+    return path
+
+
+def end_title(title: str, r: Result, width: int = 100) -> str:
+    """`title`, and for a run that stopped before t_end when and why: the time, the FMU, its
+    status and the message it logged (wrapped at `width` characters)."""
+    if r.ended is None:
+        return title
+    e = r.ended
+    why = f"stopped at t = {e.time:.6g} s, {e.status} by the {e.instance}" + (f": {e.message}" if e.message else "")
+    return title + "\n" + textwrap.fill(why, width)
+
+
+def _suptitle(fig: Any, title: str, r: Result, width: int) -> None:
+    fig.suptitle(end_title(title, r, width), fontsize="medium" if r.ended is not None else None)
+
+
+def _mark_end(axes: Iterable[Any], r: Result, label: bool = True) -> None:
+    """A vertical line at the end of a run that stopped before t_end, on every axes."""
+    if r.ended is None:
+        return
+    for i, ax in enumerate(axes):
+        ax.axvline(r.ended.time, color="m", ls="-.", lw=1.2,
+                   label=f"{r.ended.status} ({r.ended.instance})" if label and i == 0 else None)
 
 
 def read_csv(path: PathArg) -> dict[str, np.ndarray]:
@@ -153,6 +207,9 @@ def _plt() -> ModuleType:
 
 
 def fig_trajectory(path: PathArg, r: Result, title: str) -> None:
+    """eta_d and eta per DOF; a run that stopped before t_end is marked where it stopped
+    (a vertical line, the reason under the title)."""
+    _check_blocks(r, ("eta", "eta_d"))
     plt = _plt()
     fig, axs = plt.subplots(N_AXES, 1, figsize=(8, 11), sharex=True)
     labels = ("x", "y", "z", r"$\theta$", r"$\psi$")
@@ -161,9 +218,10 @@ def fig_trajectory(path: PathArg, r: Result, title: str) -> None:
         ax.plot(r.t, r.eta[:, i], "r--", lw=1.2, label="actual")
         ax.set_ylabel(f"{labels[i]} [{UNITS[i]}]")
         ax.grid(alpha=0.3)
+    _mark_end(axs, r)
     axs[0].legend(loc="best")
     axs[-1].set_xlabel("t [s]")
-    fig.suptitle(title)
+    _suptitle(fig, title, r, 90)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -171,7 +229,9 @@ def fig_trajectory(path: PathArg, r: Result, title: str) -> None:
 
 def fig_error(path: PathArg, r: Result, title: str) -> None:
     """Left: e_i(t) (linear); right: |e_i(t)| on a log axis, so that the convergence to a tiny
-    neighbourhood (FTDSMC ~1e-5) is visible next to the PD's ~1e-2."""
+    neighbourhood (FTDSMC ~1e-5) is visible next to the PD's ~1e-2. A run that stopped before
+    t_end is marked where it stopped (a vertical line, the reason under the title)."""
+    _check_blocks(r, ("e",))
     plt = _plt()
     fig, axs = plt.subplots(N_AXES, 2, figsize=(12, 11), sharex=True)
     labels = ("$e_x$", "$e_y$", "$e_z$", r"$e_\theta$", r"$e_\psi$")
@@ -183,10 +243,14 @@ def fig_error(path: PathArg, r: Result, title: str) -> None:
         axs[i, 1].axhline(0.02, color="g", ls=":", lw=1.0, label="0.02")
         axs[i, 1].set_ylabel(f"|{labels[i]}|")
         axs[i, 1].grid(alpha=0.3, which="both")
+    _mark_end(axs[:, 0], r)
+    _mark_end(axs[:, 1], r)
+    if r.ended is not None:
+        axs[0, 0].legend(loc="best")
     axs[0, 1].legend(loc="upper right")
     axs[-1, 0].set_xlabel("t [s]")
     axs[-1, 1].set_xlabel("t [s]")
-    fig.suptitle(title)
+    _suptitle(fig, title, r, 140)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -199,6 +263,9 @@ def fig_effort(path: PathArg, runs: Sequence[tuple[str, Result, str]]) -> None:
     for i, ax in enumerate(axs):
         for name, r, style in runs:
             ax.plot(r.t, r.tau[:, i], style, lw=0.9, label=name)
+            if r.ended is not None:
+                ax.axvline(r.ended.time, color="m", ls="-.", lw=1.0,
+                           label=f"{name}: {r.ended.status} ({r.ended.instance})" if i == 0 else None)
         ax.set_ylabel(fr"$\tau_{i + 1}$ [{TAU_UNITS[i]}]")
         ax.grid(alpha=0.3)
     axs[0].legend(loc="best")
@@ -292,7 +359,8 @@ def fig_errors(path: PathArg, runs: Sequence[tuple[str, np.ndarray, np.ndarray, 
 
 def fig_thrusters(path: PathArg, r: Result, title: str) -> None:
     """A run with the thruster FMU: per DOF the controller's command and the force the
-    thrusters produced (left); the eight thrusts and the electrical power (right)."""
+    thrusters produced (left); the eight thrusts and the electrical power (right). A run that
+    stopped before t_end is marked where it stopped."""
     plt = _plt()
     fig, axs = plt.subplots(N_AXES, 2, figsize=(13, 11), sharex=True)
     for i in range(N_AXES):
@@ -301,6 +369,7 @@ def fig_thrusters(path: PathArg, r: Result, title: str) -> None:
         ax.plot(r.t, r.tau_applied[:, i], "r--", lw=0.9, label="achieved (thrusters)")
         ax.set_ylabel(fr"$\tau_{i + 1}$ [{TAU_UNITS[i]}]")
         ax.grid(alpha=0.3)
+    _mark_end(axs[:, 0], r)
     axs[0, 0].legend(loc="best", fontsize=8)
     gs = axs[0, 1].get_gridspec()
     for ax in axs[:, 1]:
@@ -316,8 +385,9 @@ def fig_thrusters(path: PathArg, r: Result, title: str) -> None:
     ax_p.set_ylabel("electrical power [W]")
     ax_p.set_xlabel("t [s]")
     ax_p.grid(alpha=0.3)
+    _mark_end((ax_t, ax_p), r, label=False)
     axs[-1, 0].set_xlabel("t [s]")
-    fig.suptitle(title)
+    _suptitle(fig, title, r, 150)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

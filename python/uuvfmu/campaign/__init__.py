@@ -208,9 +208,18 @@ def _thrusters_fmu(config: Config, given: PathArg | None) -> Path | None:
 
 def rerun(out: PathArg, sample_id: int, controllers: Sequence[str] | None = None) -> list[Path]:
     """Reruns sample `sample_id` of the campaign in `out` through the fmpy master, recording
-    the trajectory: <out>/rerun/<id>-<controller>.csv and its error figure (with the thruster
-    FMU, and the controller on the measured outputs, when the campaign had them). Prints its
-    metrics next to the table's. Returns the files written."""
+    the trajectory (with the thruster FMU, and the controller on the measured outputs, when the
+    campaign had them): <out>/rerun/<id>-<controller>.csv and its `-error.png` figure. A run
+    whose step is discarded (a capsize) is recorded up to its last good sample, the figure
+    marks where it stopped and why, and it also gets `-trajectory.png` (marked the same way)
+    and `-end.json` (results.end_record: the time, the FMU, its status and message). Prints
+    its metrics (or where and why it stopped) next to the table's. Returns the files written.
+
+    Raises
+    ------
+    ValueError
+        `sample_id` not a sample of the campaign, or `controllers` naming an unknown controller.
+    """
     from fmpy.fmi1 import FMICallException
 
     from .. import results
@@ -220,8 +229,12 @@ def rerun(out: PathArg, sample_id: int, controllers: Sequence[str] | None = None
     plant, ctrl = fmus.plant(), fmus.controller()
     thr = _thrusters_fmu(config, None)
     samples = smp.samples(config, plant)
-    if not 0 <= sample_id < len(samples):
-        raise ValueError(f"sample_id {sample_id}: the campaign has samples 0..{len(samples) - 1}")
+    if isinstance(sample_id, bool) or not isinstance(sample_id, int) or not 0 <= sample_id < len(samples):
+        raise ValueError(f"sample_id {sample_id!r}: the campaign has samples 0..{len(samples) - 1}")
+    unknown = [c for c in controllers or () if c not in cfg.CONTROLLERS]
+    if unknown:
+        raise ValueError(f"controllers: {', '.join(map(repr, unknown))}: must be among "
+                         f"{', '.join(cfg.CONTROLLERS)}")
     if (out / FMUS_FILE).is_file() and json.loads((out / FMUS_FILE).read_text()) != _fmu_digests(plant, ctrl, thr):
         print(f"warning: the FMUs in {plant.parent} are not the ones this campaign ran ({out / FMUS_FILE})")
     records = read_records(out / RUNS_FILE)
@@ -231,6 +244,7 @@ def rerun(out: PathArg, sample_id: int, controllers: Sequence[str] | None = None
     for c in controllers or config.controllers:
         req = smp.request(config, samples[sample_id], c, plant, ctrl, thr)
         rec = records.get(req["run"])
+        table = (rec["outcome"] + ": " + str(rec["message"])) if rec else "not run"
         try:
             r = run_closed_loop(plant, ctrl, cfg.CONTROLLERS[c], t_end=req["t_end"], h=req["h"],
                                 params={"plant": req["plant"], "controller": req["controller"]},
@@ -239,14 +253,22 @@ def rerun(out: PathArg, sample_id: int, controllers: Sequence[str] | None = None
                                 measured=bool(req.get("measured")),
                                 tau_applied=bool(req.get("tau_applied")))
         except FMICallException as e:
-            print(f"sample {sample_id} {c.upper()}: {e} (campaign table: "
-                  f"{rec['outcome'] + ': ' + str(rec['message']) if rec else 'not run'})")
+            # an Error or Fatal status: no trajectory to record (a discard returns one)
+            print(f"sample {sample_id} {c.upper()}: {e} (campaign table: {table})")
             continue
         stem = d / f"{sample_id}-{c}"
+        title = f"campaign sample {sample_id}, {c.upper()}"
         written.append(results.write_csv(stem.with_suffix(".csv"), r))
-        results.fig_error(stem.with_name(stem.name + "-error.png"), r,
-                          f"campaign sample {sample_id}, {c.upper()}")
-        written.append(stem.with_name(stem.name + "-error.png"))
+        results.fig_error(stem.with_name(f"{stem.name}-error.png"), r, title)
+        written.append(stem.with_name(f"{stem.name}-error.png"))
+        if r.ended is not None:
+            # a run that stopped early: also its pose up to there, and when and why as JSON
+            results.fig_trajectory(stem.with_name(f"{stem.name}-trajectory.png"), r, title)
+            written.append(stem.with_name(f"{stem.name}-trajectory.png"))
+            written.append(results.write_end(stem.with_name(f"{stem.name}-end.json"), r))
+            print(f"sample {sample_id} {c.upper()}: stopped at t = {r.ended.time:.6g} s of {req['t_end']:g} s, "
+                  f"{r.end_reason} (campaign table: {table})")
+            continue
         was = rec["metrics"]["late_rms"] if rec and rec["metrics"] else None
         print(f"sample {sample_id} {c.upper()}: late RMS {[f'{x:.4e}' for x in r.metrics['late_rms']]}"
               f" (campaign table: {[f'{x:.4e}' for x in was] if was else rec['outcome'] if rec else 'not run'})")
