@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="uuv_plant" guid="{8b20ed19-957b-575e-8469-bb0a1884e91f}" description="5-DOF unmanned underwater vehicle (eqs. 1-2 of the FTDSMC paper; BlueROV2 Heavy defaults) under the paper's ocean disturbance, integrated with classical RK4" author="uuv-fmu" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="uuv_plant" guid="{846db4c2-b199-541f-8ab5-3b871c08afed}" description="5-DOF unmanned underwater vehicle (eqs. 1-2 of the FTDSMC paper; BlueROV2 Heavy defaults) under the paper's ocean disturbance, integrated with classical RK4" author="uuv-fmu" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="uuv_plant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -217,10 +217,10 @@
     <ScalarVariable name="d_quad[5]" valueReference="52" description="Quadratic damping coefficient, yaw/psi" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s2/rad2" start="1.5" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="W" valueReference="53" description="Weight m g" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="W" valueReference="53" description="Weight (m g for the default m): a parameter of its own, it does not follow m (ballast and foam trim W - B apart from the mass)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" start="132.57" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="B" valueReference="54" description="Buoyancy rho g V" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="B" valueReference="54" description="Buoyancy (rho g V for the default hull): a parameter of its own" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" start="131.588" min="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="zg" valueReference="55" description="Centre of gravity z (NED, positive down)" causality="parameter" variability="fixed" initial="exact">

@@ -93,8 +93,8 @@ static DESCRIPTION: LazyLock<ModelDescription> = LazyLock::new(|| {
     .real_vector::<5>("added_mass", vr::ADDED_MASS, non_negative("Added mass magnitude (|X_udot|, |Y_vdot|, |Z_wdot|, |M_qdot|, |N_rdot|)", |i| axis_unit(i, "kg", "kg.m2"), d.added_mass))
     .real_vector::<5>("d_lin", vr::D_LIN, non_negative("Linear damping coefficient", |i| axis_unit(i, "N.s/m", "N.m.s/rad"), d.linear_damping))
     .real_vector::<5>("d_quad", vr::D_QUAD, non_negative("Quadratic damping coefficient", |i| axis_unit(i, "N.s2/m2", "N.m.s2/rad2"), d.quadratic_damping))
-    .real(RealVar::parameter("W", vr::W, "Weight m g").unit("N").start(d.weight).min(0.0))
-    .real(RealVar::parameter("B", vr::B, "Buoyancy rho g V").unit("N").start(d.buoyancy).min(0.0))
+    .real(RealVar::parameter("W", vr::W, "Weight (m g for the default m): a parameter of its own, it does not follow m (ballast and foam trim W - B apart from the mass)").unit("N").start(d.weight).min(0.0))
+    .real(RealVar::parameter("B", vr::B, "Buoyancy (rho g V for the default hull): a parameter of its own").unit("N").start(d.buoyancy).min(0.0))
     .real(RealVar::parameter("zg", vr::ZG, "Centre of gravity z (NED, positive down)").unit("m").start(d.zg))
     .real(RealVar::parameter("zb", vr::ZB, "Centre of buoyancy z (NED; -0.01 = 1 cm above the CG)").unit("m").start(d.zb))
     .real_vector::<5>("eta_0", vr::ETA_0, |i, n: &str, v| {

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="uuv_plant" instantiationToken="{36dab2f1-f41d-5e5f-bb52-a1b97c6a2c2c}" description="5-DOF unmanned underwater vehicle (eqs. 1-2 of the FTDSMC paper; BlueROV2 Heavy defaults) under the paper's ocean disturbance, integrated with classical RK4" author="uuv-fmu" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi3-cs 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="uuv_plant" instantiationToken="{579cbc9d-a496-5287-836c-c51cb730c785}" description="5-DOF unmanned underwater vehicle (eqs. 1-2 of the FTDSMC paper; BlueROV2 Heavy defaults) under the paper's ocean disturbance, integrated with classical RK4" author="uuv-fmu" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi3-cs 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="uuv_plant" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -92,8 +92,8 @@
     <Float64 name="d_quad" valueReference="1048" description="Quadratic damping coefficient; elements: surge/x, sway/y, heave/z, pitch/theta, yaw/psi; unit per element: N.s2/m2, N.s2/m2, N.s2/m2, N.m.s2/rad2, N.m.s2/rad2" causality="parameter" variability="fixed" initial="exact" min="0.0" start="141.0 217.0 190.0 0.47 1.5">
       <Dimension start="5"/>
     </Float64>
-    <Float64 name="W" valueReference="1053" description="Weight m g" causality="parameter" variability="fixed" initial="exact" unit="N" min="0.0" start="132.57"/>
-    <Float64 name="B" valueReference="1054" description="Buoyancy rho g V" causality="parameter" variability="fixed" initial="exact" unit="N" min="0.0" start="131.588"/>
+    <Float64 name="W" valueReference="1053" description="Weight (m g for the default m): a parameter of its own, it does not follow m (ballast and foam trim W - B apart from the mass)" causality="parameter" variability="fixed" initial="exact" unit="N" min="0.0" start="132.57"/>
+    <Float64 name="B" valueReference="1054" description="Buoyancy (rho g V for the default hull): a parameter of its own" causality="parameter" variability="fixed" initial="exact" unit="N" min="0.0" start="131.588"/>
     <Float64 name="zg" valueReference="1055" description="Centre of gravity z (NED, positive down)" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.0"/>
     <Float64 name="zb" valueReference="1056" description="Centre of buoyancy z (NED; -0.01 = 1 cm above the CG)" causality="parameter" variability="fixed" initial="exact" unit="m" start="-0.01"/>
     <Float64 name="eta_0" valueReference="1057" description="Initial position and attitude; elements: surge/x, sway/y, heave/z, pitch/theta, yaw/psi; unit per element: m, m, m, rad, rad; min per element: -, -, -, -1.5707953267948966, -; max per element: -, -, -, 1.5707953267948966, -" causality="parameter" variability="fixed" initial="exact" start="0.0 0.0 0.0 0.0 0.0">

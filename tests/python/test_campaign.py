@@ -1,5 +1,5 @@
-"""Issues 15 and 16: robustness campaigns on Dask (uuvfmu.campaign, docs/CAMPAIGN.md), end to end
-through the packaged FMUs and the campaign worker (uuv-campaign-worker); issue 16's optional
+"""Robustness campaigns on Dask (uuvfmu.campaign, docs/CAMPAIGN.md), end to end through the
+packaged FMUs and the campaign worker (uuv-campaign-worker); the environment and thruster
 axes: the ocean current (constant and Gauss-Markov), measurement noise, the thruster FMU and a
 failed thruster.
 
@@ -308,7 +308,7 @@ def test_bad_configurations_are_errors_naming_the_key(tmp_path):
         "[curve]\nsizes = []\n": "curve.sizes: must be a non-empty list",
         "master = \"matlab\"\n": "master: must be one of rust, fmpy",
         "[fixed.plant]\nmass = 1.0\n": "fixed.plant.mass: uuv_plant.fmu has no variable `mass`",
-        # issue 16's axes
+        # the environment and thruster axes
         "[optional]\nthrusters = 1\n": "optional.thrusters: must be true or false",
         "[optional]\nfailed_thruster = [9]\n": "optional.failed_thruster: must be a list of distinct thrusters 0..8",
         "[optional]\nfailed_thruster = [1, 1]\n": "optional.failed_thruster: must be a list of distinct",
@@ -442,12 +442,15 @@ def test_a_campaign_on_an_existing_cluster_by_its_scheduler_address(reference, t
     procs = [subprocess.Popen([str(dask), "scheduler", "--scheduler-file", str(sched_file), "--port", "0",
                                "--no-dashboard"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
     try:
+        # The scheduler writes its file in more than one step: wait until it parses.
         deadline = time.monotonic() + 60
-        while not sched_file.is_file():
+        address = None
+        while address is None:
             assert time.monotonic() < deadline and procs[0].poll() is None, "no scheduler"
-            time.sleep(0.1)
-        time.sleep(0.2)
-        address = json.loads(sched_file.read_text())["address"]
+            try:
+                address = json.loads(sched_file.read_text())["address"]
+            except (OSError, ValueError, KeyError):
+                time.sleep(0.1)
         procs.append(subprocess.Popen([str(dask), "worker", address, "--nworkers", "2", "--nthreads", "1",
                                        "--no-dashboard"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
         from dask.distributed import Client
@@ -466,11 +469,11 @@ def test_a_campaign_on_an_existing_cluster_by_its_scheduler_address(reference, t
                 p.kill()
 
 
-# ----------------------------------------------------------------------- issue 16's axes
+# ------------------------------------------------------------ the environment and thruster axes
 
 # Every new axis on (and the thruster FMU with a failed thruster on half of the samples).
 # tau_applied off: these tests pin the runs without the tau_alloc -> tau_applied wiring.
-ISSUE16 = cfg.OptionalAxes(failed_thruster=(1, 2, 3, 4, 5, 6, 7, 8), failure_probability=0.5,
+ENVIRONMENT_AXES = cfg.OptionalAxes(failed_thruster=(1, 2, 3, 4, 5, 6, 7, 8), failure_probability=0.5,
                            current=cfg.Current(speed=(0.0, 0.3), down=(-0.02, 0.02), gm_std=(0.0, 0.05)),
                            noise=cfg.Noise(scale=(0.0, 0.5)), tau_applied=False)
 NEW_AXES = ["current_speed", "current_heading", "current_down", "current_gm_std", "noise_scale", "thruster_failed"]
@@ -478,7 +481,7 @@ NEW_AXES = ["current_speed", "current_heading", "current_down", "current_gm_std"
 
 def test_the_default_campaign_has_no_new_axis_and_its_requests_are_as_before(reference, plant_fmu,
                                                                              controller_fmu):
-    # The design and the requests of the default configuration: the axes of issue 15, the
+    # The design and the requests of the default configuration: the vehicle and scenario axes, the
     # request keys the worker took before (so the default campaign's results are unchanged).
     names_ = [a.name for a in make_axes(Config(), plant_fmu)]
     assert not set(NEW_AXES) & set(names_)
@@ -492,7 +495,7 @@ def test_the_default_campaign_has_no_new_axis_and_its_requests_are_as_before(ref
 
 
 def test_the_new_axes_are_sampled_and_reach_the_fmus_by_name(plant_fmu, controller_fmu, thrusters_fmu):
-    config = Config(samples=40, t_end=2.0, curve=cfg.Curve(samples=0), disturbance_curve=NO_DC, optional=ISSUE16)
+    config = Config(samples=40, t_end=2.0, curve=cfg.Curve(samples=0), disturbance_curve=NO_DC, optional=ENVIRONMENT_AXES)
     ss = make_samples(config, plant_fmu)
     assert [a.name for a in make_axes(config, plant_fmu)][-6:] == NEW_AXES
     reqs = requests(config, ss, plant_fmu, controller_fmu, thrusters_fmu)
@@ -531,17 +534,17 @@ def _table(out: Path) -> list[dict]:
 
 
 @pytest.fixture(scope="module")
-def issue16(tmp_path_factory) -> Path:
+def environment_campaign(tmp_path_factory) -> Path:
     """Every new axis on: 16 main samples of 10 s, rust master."""
     config = Config(samples=16, t_end=10.0, chunk=4, curve=cfg.Curve(samples=0), disturbance_curve=NO_DC,
-                    optional=ISSUE16)
+                    optional=ENVIRONMENT_AXES)
     s, out = _campaign(tmp_path_factory.mktemp("i16") / "c", config, workers=2)
     assert s.complete and s.computed == s.runs == 32
     return out
 
 
-def test_a_campaign_with_every_new_axis_records_and_analyses_them(issue16):
-    out = issue16
+def test_a_campaign_with_every_new_axis_records_and_analyses_them(environment_campaign):
+    out = environment_campaign
     header = (out / "samples.csv").read_text().splitlines()[0].split(",")
     assert header[-6:] == NEW_AXES
     # the thruster FMU's sha256 joins the others' (what --resume checks)
@@ -581,13 +584,13 @@ def test_a_campaign_with_every_new_axis_records_and_analyses_them(issue16):
     assert "thruster_failed" not in names_ and "W - B" in names_
 
 
-def test_a_campaign_with_the_new_axes_is_deterministic(issue16, tmp_path):
+def test_a_campaign_with_the_new_axes_is_deterministic(environment_campaign, tmp_path):
     # One worker, other chunks: the same table bit for bit (the noise and the Gauss-Markov
     # current are the sample seeds').
-    config = load_config(issue16 / "config.toml")
+    config = load_config(environment_campaign / "config.toml")
     s, out = _campaign(tmp_path / "c", config.with_(chunk=3), workers=1)
     assert s.complete
-    _same_tables(issue16, out)
+    _same_tables(environment_campaign, out)
 
 
 def test_the_noise_and_the_current_change_the_runs(tmp_path, plant_fmu, controller_fmu):

@@ -5,7 +5,7 @@
 //! `f64::sin` and its kin call the platform's C library, and those differ: mingw-w64's `sin`
 //! is the x87 `fsin` (sin(pi) off by about 1e11 ulp), zig's Windows libm differs from glibc
 //! by an ulp on some inputs. An ulp in one `sin_cos` of one RK4 stage changes the trajectory
-//! from there on (issue 14). `uuv/clippy.toml` disallows the `f64` methods, so a direct call
+//! from there on. `uuv/clippy.toml` disallows the `f64` methods, so a direct call
 //! fails `cargo clippy -- -D warnings` (scripts/test).
 //!
 //! What needs no wrapper, because IEEE 754 defines its result exactly (every conforming

@@ -119,7 +119,7 @@ fn runs_are_bit_identical_and_resumable() {
 /// angle wrap, anti-windup, step bounds, per-axis mu and nu_max, none of which may change a
 /// bit of the paper scenario; and recorded again, deliberately, when the models' sin, cos,
 /// exp and tanh moved from the platform's libm (glibc) to the `libm` crate, the same on
-/// every platform (uuv/src/math.rs, issue 14; before: FTDSMC 0xfde7_c006_f245_576b, PD
+/// every platform (uuv/src/math.rs; before: FTDSMC 0xfde7_c006_f245_576b, PD
 /// 0x4368_ad33_cfa7_052f). A deliberate change of its numbers updates them here, once, with
 /// the README metrics and figures regenerated. Being the `libm` crate's, these are the bits
 /// on linux64, win64 and aarch64 alike.

@@ -99,7 +99,7 @@ mod tests {
 
     #[test]
     fn repeats_back_steps_and_far_points_are_refused_at_any_scale() {
-        // The cases of issue 12: three steps of 1e-12 from 0, a step back of 1 ms at 2e6 s.
+        // Three steps of 1e-12 from 0, and a step back of 1 ms at 2e6 s.
         assert!(!accepted(0.0, 1e-12, 0.0, Some(0.0)));
         assert!(!accepted(2e6 - 1e-3, 2e6, 0.0, Some(2e6 - 1e-3)));
         assert!(!accepted(2e6 - 1e-3, 2e6, 2e6, None));
