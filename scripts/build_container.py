@@ -44,8 +44,7 @@ def main(argv: list[str] | None = None) -> int:
     thrusters = a.thrusters or bool(params) or a.tau_applied
     out = a.out or Path.cwd() / container.container_name(thrusters, a.tau_applied)
     try:
-        plant, ctrl = fmus.plant(a.fmu_dir), fmus.controller(a.fmu_dir)
-        thr = fmus.thrusters(a.fmu_dir) if thrusters else None
+        plant, ctrl, thr = fmus.loop(a.fmu_dir, thrusters)
     except fmus.NotFoundError as e:
         print(f"build_container.py: {e}", file=sys.stderr)
         return 2

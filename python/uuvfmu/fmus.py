@@ -333,3 +333,27 @@ def describe(fmus: Iterable[PathArg], worker: PathArg | None = None) -> str:
     """
     parts = ", ".join(f"{Path(f)} (guid {guid(f)})" for f in fmus)
     return f"FMUs: {parts}" + (f"; worker: {Path(worker)}" if worker is not None else "")
+
+
+def loop(explicit: PathArg | None = None, with_thrusters: bool = False) -> tuple[Path, Path, Path | None]:
+    """The FMI 2.0 FMUs of a closed loop by the lookup rule: plant, controller and, with
+    `with_thrusters`, the thrusters.
+
+    Parameters
+    ----------
+    explicit : str or os.PathLike or None
+        Step 1 of the rule (`--fmu-dir`).
+    with_thrusters : bool
+        Also the thruster FMU.
+
+    Returns
+    -------
+    tuple of Path
+        (plant, controller, thrusters or None).
+
+    Raises
+    ------
+    NotFoundError
+        When one of them is missing, naming where it was looked for.
+    """
+    return (plant(explicit), controller(explicit), thrusters(explicit) if with_thrusters else None)
