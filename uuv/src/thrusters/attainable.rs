@@ -46,9 +46,7 @@ fn extreme(alloc: &Allocator, z: f64, axis: usize, dir: f64) -> f64 {
     for (n, a) in (1..).zip([0, 1, 3, 4].into_iter().filter(|&a| a != axis)) {
         rows[n] = AXIS_ROWS[a];
     }
-    let u = alloc.lexicographic(&t, &rows);
-    let w = alloc.b * nalgebra::SVector::<f64, 8>::from(u);
-    w[row]
+    alloc.lexicographic_force(&t, &rows)[row]
 }
 
 /// The key numbers of `config` (its layout, limits and failed thrusters) with the heave force
@@ -69,8 +67,7 @@ pub fn key_numbers(config: &ThrusterConfig, heave: f64) -> Result<KeyNumbers, Mo
             AXIS_ROWS[3],
             AXIS_ROWS[4],
         ];
-        let u = alloc.lexicographic(&t, &rows);
-        (alloc.b * nalgebra::SVector::<f64, 8>::from(u))[AXIS_ROWS[2]]
+        alloc.lexicographic_force(&t, &rows)[AXIS_ROWS[2]]
     };
     Ok(KeyNumbers {
         heave_held: (z - heave).abs() <= 1e-9 * heave.abs().max(1.0),
@@ -115,8 +112,8 @@ pub fn paper_capability(
     t_end: f64,
     dt: f64,
 ) -> Result<Capability, ModelError> {
-    let vehicle = Vehicle::new(VehicleParams::default())?;
     let p = VehicleParams::default();
+    let vehicle = Vehicle::new(p)?;
     let numbers = key_numbers(config, -(p.weight - p.buoyancy))?;
     let direct = Allocator::new(
         &ThrusterConfig {
@@ -150,8 +147,7 @@ pub fn paper_capability(
             AXIS_ROWS[0],
             AXIS_ROWS[1],
         ];
-        let u = direct.lexicographic(&t, &rows);
-        let w = direct.b * nalgebra::SVector::<f64, 8>::from(u);
+        let w = direct.lexicographic_force(&t, &rows);
         let met = |row: usize| (w[row] - t[row]).abs() <= 1e-9 * t.amax().max(1.0);
         holds &= met(AXIS_ROWS[3]) && met(AXIS_ROWS[2]);
     }

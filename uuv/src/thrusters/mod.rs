@@ -199,6 +199,7 @@ impl ThrusterConfig {
             ("tau_lag", self.tau_lag),
             ("power_forward", self.power_forward),
             ("power_reverse", self.power_reverse),
+            ("detection_delay", self.detection_delay),
         ];
         for (name, value) in non_negative {
             if !(value.is_finite() && value >= 0.0) {
@@ -209,12 +210,6 @@ impl ThrusterConfig {
             return Err(ModelError::InvalidParameter {
                 name: "failure_time",
                 value: self.failure_time,
-            });
-        }
-        if !(self.detection_delay.is_finite() && self.detection_delay >= 0.0) {
-            return Err(ModelError::InvalidParameter {
-                name: "detection_delay",
-                value: self.detection_delay,
             });
         }
         // Each rank in 1..5; equal ranks are allowed (see `priority_rows`).

@@ -237,6 +237,12 @@ impl Allocator {
         }
         Vector8::from_fn(|k, _| (tab.x[2 * k] - tab.x[2 * k + 1]).clamp(self.lo[k], self.hi[k]))
     }
+
+    /// B u of [`Allocator::lexicographic`]'s thrusts: the force it reaches, rows X, Y, Z, K,
+    /// M, N.
+    pub(crate) fn lexicographic_force(&self, t6: &Vector6, rows: &[usize; 5]) -> Vector6 {
+        self.b * self.lexicographic(t6, rows)
+    }
 }
 
 #[cfg(test)]
