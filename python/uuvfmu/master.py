@@ -710,25 +710,11 @@ def _loop(plant: _Slave, ctrl: _Slave, n_steps: int, h: float, jacobi: bool,
     outputs (tau, e, s, eta_d) and thruster outputs (tau, thrust, power, alpha, roll_moment;
     None without) at t_0..t_N, and the loop's wall time. `tau_applied`: wire the thrusters'
     tau_alloc to the controller's tau_applied (the controller initialized with
-    wiring.controller_parameters(tau_applied=True)); `_loop_recorded` also returns what it
+    wiring.controller_parameters(tau_applied=True)); `_loop_until` also records what it
     got."""
-    rec_p, rec_c, rec_t, _, wall = _loop_recorded(plant, ctrl, n_steps, h, jacobi, progress, progress_every,
-                                                  thr, plant_outputs, tau_applied)
-    return rec_p, rec_c, rec_t, wall
-
-
-def _loop_recorded(plant: _Slave, ctrl: _Slave, n_steps: int, h: float, jacobi: bool,
-                   progress: Callable[[float, float], object] | None,
-                   progress_every: float,
-                   thr: _Slave | None = None,
-                   plant_outputs: Sequence[str] = PLANT_OUTPUTS,
-                   tau_applied: bool = False,
-                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, np.ndarray | None, float]:
-    """`_loop`, also returning, after the thruster outputs, the thrusters' tau_alloc set as
-    the controller's tau_applied at t_0..t_N (None without `tau_applied`)."""
     rec = _loop_until(plant, ctrl, n_steps, h, jacobi, progress, progress_every, thr, plant_outputs,
                       tau_applied, stop_on_discard=False)
-    return rec.plant, rec.controller, rec.thrusters, rec.allocated, rec.wall_time
+    return rec.plant, rec.controller, rec.thrusters, rec.wall_time
 
 
 @dataclass
@@ -749,7 +735,8 @@ def _loop_until(plant: _Slave, ctrl: _Slave, n_steps: int, h: float, jacobi: boo
                 plant_outputs: Sequence[str] = PLANT_OUTPUTS,
                 tau_applied: bool = False,
                 stop_on_discard: bool = False) -> _Recorded:
-    """The loop of `_loop_recorded`. stop_on_discard: a discarded doStep(t_k, h) (StepDiscarded)
+    """The loop of `_loop`, also recording the thrusters' tau_alloc set as the controller's
+    tau_applied at each sample (`allocated`; None without `tau_applied`). stop_on_discard: a discarded doStep(t_k, h) (StepDiscarded)
     ends the loop instead of raising; the samples are then t_0..t_k (those of t_k were read
     before the step) and `ended` says where and why."""
     if tau_applied and thr is None:
