@@ -11,7 +11,7 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use fmu_host::fmi2::Fmu;
 use uuv::Vector5;
-use uuv::plant::{Plant, PlantConfig, PlantState};
+use uuv::plant::{Plant, PlantConfig, PlantState, Stepper};
 use uuv_fmu_vr::plant::vr;
 
 const N: usize = 1024;
@@ -66,9 +66,9 @@ fn bench(c: &mut Criterion) {
     g.bench_function("library/rk4_substep", |b| {
         b.iter(|| {
             i = (i + 1) % N;
-            let mut x = xs[i];
-            plant.step(&mut x, 0.3, H, &tau).unwrap();
-            black_box(x)
+            let mut s = Stepper::new(plant, xs[i]);
+            s.step(0.3, H, &tau).unwrap();
+            black_box(s.x)
         })
     });
 

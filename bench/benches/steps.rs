@@ -122,15 +122,8 @@ fn plant_calls(c: &mut Criterion) {
         "direct_step_only",
         || DirectPlant::new(&config, H),
         |d, i| {
-            // keeping the end's start, as the FMU does
             d.plant
-                .step_from(
-                    &mut d.start,
-                    &mut d.x,
-                    i as f64 * H,
-                    H,
-                    black_box(&rec.tau[i]),
-                )
+                .step(i as f64 * H, H, black_box(&rec.tau[i]))
                 .expect("plant step");
         },
     );
@@ -145,7 +138,7 @@ fn plant_calls(c: &mut Criterion) {
     g.bench_function("direct_outputs_only", |b| {
         b.iter(|| {
             i = (i + 1) % REPLAY;
-            black_box(direct.plant.outputs(0.0, &direct.x, black_box(&rec.tau[i])))
+            black_box(direct.plant.outputs(0.0, black_box(&rec.tau[i])))
         })
     });
     let mut fmu = FmuPlant::new(&fmus.plant, H, None).unwrap();

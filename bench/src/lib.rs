@@ -35,7 +35,7 @@ pub use fmu_host::{CallError, check};
 
 use uuv::Vector5;
 use uuv::control::{ControlOutput, Controller, ControllerState, Measurement};
-use uuv::plant::{Plant, PlantConfig, PlantOutputs, PlantState, Start};
+use uuv::plant::{Plant, PlantConfig, PlantOutputs, Stepper};
 use uuv::scenario::PaperReference;
 use uuv::sim::{ClosedLoop, SimConfig};
 
@@ -297,12 +297,9 @@ impl Recorded {
 }
 
 /// The plant stepped directly: exactly what the plant FMU's `fmi2DoStep` + `fmi2GetReal` of
-/// the outputs compute (`Plant::step`, then `Plant::outputs` at the new time).
+/// the outputs compute (`Stepper::step`, then `Stepper::outputs` at the new time).
 pub struct DirectPlant {
-    pub plant: Plant,
-    pub x: PlantState,
-    /// The start at the end of the last step, kept as the plant FMU keeps it.
-    pub start: Option<Start>,
+    pub plant: Stepper,
     pub k: u64,
     pub h: f64,
 }
@@ -310,9 +307,10 @@ pub struct DirectPlant {
 impl DirectPlant {
     pub fn new(config: &PlantConfig, h: f64) -> DirectPlant {
         DirectPlant {
-            plant: Plant::new(config).expect("plant config"),
-            x: PlantState::default(),
-            start: None,
+            plant: Stepper::new(
+                Plant::new(config).expect("plant config"),
+                Default::default(),
+            ),
             k: 0,
             h,
         }
@@ -323,14 +321,12 @@ impl DirectPlant {
     #[inline]
     pub fn step(&mut self, tau: &Vector5) -> PlantOutputs {
         let t = self.k as f64 * self.h;
-        self.plant
-            .step_from(&mut self.start, &mut self.x, t, self.h, tau)
-            .expect("plant step");
+        self.plant.step(t, self.h, tau).expect("plant step");
         self.k += 1;
         // The FMU's own time after fmi2DoStep(t, h) is fl(t + h): the end's time.
-        self.plant
-            .outputs_from(self.start.as_ref(), t + self.h, &self.x, tau)
-            .expect("plant outputs")
+        let (out, _) = self.plant.outputs(t + self.h, tau).expect("plant outputs");
+        out.check_finite().expect("plant outputs");
+        out
     }
 }
 

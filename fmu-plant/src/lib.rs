@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 use uuv::ModelError;
 use uuv::control::Measurement;
 use uuv::noise::{CURRENT_TIME_CONSTANT_DEFAULT, Noise, NoiseConfig};
-use uuv::plant::{NU_MAX_DEFAULT, Plant, PlantConfig, PlantState, Start};
+use uuv::plant::{NU_MAX_DEFAULT, Plant, PlantConfig, PlantState, Stepper};
 use uuv::scenario::Disturbance;
 use uuv::vehicle::{PITCH_MAX, VehicleParams};
 use uuv::{AXIS_LABELS, Vector5, axis_unit};
@@ -201,11 +201,8 @@ fn set_v5(values: &mut Values, first: u32, x: &Vector5) {
 /// The model state the FMU carries between steps.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct PlantFmuState {
-    pub plant: Plant,
-    pub x: PlantState,
-    /// The plant's start at the end of the last step: the outputs at that point and the next
-    /// step begin with it (a pure function of time and state, so keeping it changes no bit).
-    pub start: Option<Start>,
+    /// The plant's dynamics and state (`plant.x`, the continuous state of Model Exchange).
+    pub plant: Stepper,
     /// The Gauss-Markov current held over the next step and the measurement noise now.
     pub noise: Noise,
 }
@@ -280,7 +277,7 @@ impl UuvPlant {
         values: &mut Values,
         time: f64,
     ) -> String {
-        let (p, x) = (&state.plant, &state.x);
+        let (p, x) = (state.plant.plant(), &state.plant.x);
         let nan = Vector5::repeat(f64::NAN);
         let force = Self::applied_force(values);
         let f = p.derivative_up_to_singularity(time, x, &force);
@@ -357,9 +354,7 @@ impl Model for UuvPlant {
         plant.check_speed(&x.nu).map_err(|e| format!("nu_0: {e}"))?;
         let noise = Noise::new(&Self::noise_config(values)).map_err(|e| e.to_string())?;
         let mut state = PlantFmuState {
-            plant,
-            x,
-            start: None,
+            plant: Stepper::new(plant, x),
             noise,
         };
         Self::apply_current(&mut state, values);
@@ -370,9 +365,7 @@ impl Model for UuvPlant {
         let force = Self::applied_force(values);
         // Borrow the result in place: moving `Result<PlantOutputs>` costs three 200-byte copies.
         // Only the pitch check can fail here, and the state always passes it.
-        let r = state
-            .plant
-            .evaluate_with_nu_dot_from(state.start.as_ref(), time, &state.x, &force);
+        let r = state.plant.outputs(time, &force);
         let Ok((out, nu_dot)) = r.as_ref() else {
             return Err(Self::outputs_beyond_the_pitch_bound(state, values, time));
         };
@@ -385,9 +378,10 @@ impl Model for UuvPlant {
         set_v5(values, vr::ETA_MEAS, &m.eta);
         set_v5(values, vr::ETA_DOT_MEAS, &m.eta_dot);
         set_v5(values, vr::ETA_DDOT_MEAS, &m.eta_ddot);
-        values.set_reals_from(vr::V_C, &state.plant.current());
+        let (p, x) = (state.plant.plant(), &state.plant.x);
+        values.set_reals_from(vr::V_C, &p.current());
         set_v5(values, vr::NU_DOT, nu_dot);
-        values.set_reals_from(vr::PITCH_MARGIN, &state.plant.event_indicators(&state.x));
+        values.set_reals_from(vr::PITCH_MARGIN, &p.event_indicators(x));
         // eta_ddot alone depends on tau + tau_ext: an absurd force makes it unreadable and
         // leaves the other outputs readable (the layer refuses non-finite values on a get).
         if out
@@ -404,12 +398,12 @@ impl Model for UuvPlant {
 }
 
 impl CoSimulation for UuvPlant {
-    /// `Plant::step` integrates into a local copy and writes the state only on success.
+    /// `Stepper::step` integrates into a local copy and writes the state only on success.
     const STEP_LEAVES_STATE_ON_ERROR: bool = true;
 
     fn check_step(state: &PlantFmuState, _values: &Values, h: f64) -> StepCheck {
         // Known from h and max_step before anything is computed: an argument error.
-        match state.plant.substeps(h) {
+        match state.plant.plant().substeps(h) {
             Ok(_) => StepCheck::Accept,
             Err(e) => StepCheck::Reject(e.to_string()),
         }
@@ -425,13 +419,7 @@ impl CoSimulation for UuvPlant {
         // values: discard the step (the layer keeps the last good state and outputs).
         state
             .plant
-            .step_from(
-                &mut state.start,
-                &mut state.x,
-                t,
-                h,
-                &Self::applied_force(values),
-            )
+            .step(t, h, &Self::applied_force(values))
             .map_err(|e| StepError::Discard(format!("step from t = {} s: {e}", Num(t))))?;
         state.noise.advance(h);
         // Without the Gauss-Markov part the current stays the one set at initialization.
@@ -454,13 +442,12 @@ fn state_from(x: &[f64]) -> PlantState {
 /// derivatives, Jacobian, events").
 impl ModelExchange for UuvPlant {
     fn continuous_states(state: &PlantFmuState, x: &mut [f64]) {
-        x[..5].copy_from_slice(state.x.eta.as_slice());
-        x[5..].copy_from_slice(state.x.nu.as_slice());
+        x[..5].copy_from_slice(state.plant.x.eta.as_slice());
+        x[5..].copy_from_slice(state.plant.x.nu.as_slice());
     }
 
     fn set_continuous_states(state: &mut PlantFmuState, x: &[f64]) {
-        state.x = state_from(x);
-        state.start = None;
+        state.plant.x = state_from(x);
     }
 
     fn derivatives(
@@ -472,7 +459,8 @@ impl ModelExchange for UuvPlant {
         // defined a little beyond the pitch bound, where the host's solver looks for the event
         let f = state
             .plant
-            .derivative_up_to_singularity(time, &state.x, &Self::applied_force(values))
+            .plant()
+            .derivative_up_to_singularity(time, &state.plant.x, &Self::applied_force(values))
             .map_err(|e| e.to_string())?;
         dx[..5].copy_from_slice(f.eta.as_slice());
         dx[5..].copy_from_slice(f.nu.as_slice());
@@ -480,13 +468,13 @@ impl ModelExchange for UuvPlant {
     }
 
     fn event_indicators(state: &PlantFmuState, _values: &Values, _time: f64, z: &mut [f64]) {
-        z.copy_from_slice(&state.plant.event_indicators(&state.x));
+        z.copy_from_slice(&state.plant.plant().event_indicators(&state.plant.x));
     }
 
     /// At or beyond a bound (an indicator <= 0): the error a Co-Simulation step that ends
     /// there is discarded with.
     fn termination(state: &PlantFmuState, _values: &Values, _time: f64) -> Option<String> {
-        let (p, x) = (&state.plant, &state.x);
+        let (p, x) = (state.plant.plant(), &state.plant.x);
         let z = p.event_indicators(x);
         // at or beyond a bound, or a NaN indicator
         let ended = |z: f64| z <= 0.0 || z.is_nan();
@@ -524,12 +512,11 @@ impl ModelExchange for UuvPlant {
         let dforce = Vector5::from_column_slice(&dv[vr::TAU as usize..][..5])
             + Vector5::from_column_slice(&dv[vr::TAU_EXT as usize..][..5]);
         let dx = state_from(dx);
-        let p = &state.plant;
-        let (_, df) = p
-            .derivative_directional(time, &state.x, &force, &dx, &dforce)
-            .map_err(|e| e.to_string())?;
-        let (_, dy) = p
-            .outputs_directional(time, &state.x, &force, &dx, &dforce)
+        let x = &state.plant.x;
+        let (_, (dy, d_nu_dot)) = state
+            .plant
+            .plant()
+            .outputs_directional(time, x, &force, &dx, &dforce)
             .map_err(|e| e.to_string())?;
         let mut put = |first: u32, v: &Vector5| {
             out[first as usize..][..5].copy_from_slice(v.as_slice());
@@ -545,15 +532,15 @@ impl ModelExchange for UuvPlant {
             put(meas, d);
         }
         put(vr::NU, &dy.nu);
-        put(vr::NU_DOT, &df.nu);
+        put(vr::NU_DOT, &d_nu_dot);
         put(vr::TAU_D, &dy.tau_d);
         out[vr::V_C as usize..][..3].fill(0.0);
         // d|a|/da = sign(a) (the margins are not differentiable at 0; this is the
         // one-sided derivative from above)
         let sign = |a: f64| if a < 0.0 { -1.0 } else { 1.0 };
-        out[vr::PITCH_MARGIN as usize] = -sign(state.x.eta[3]) * dx.eta[3];
+        out[vr::PITCH_MARGIN as usize] = -sign(x.eta[3]) * dx.eta[3];
         for i in 0..5 {
-            out[vr::SPEED_MARGIN as usize + i] = -sign(state.x.nu[i]) * dx.nu[i];
+            out[vr::SPEED_MARGIN as usize + i] = -sign(x.nu[i]) * dx.nu[i];
         }
         Ok(())
     }

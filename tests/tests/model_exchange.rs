@@ -243,7 +243,7 @@ fn the_directional_derivatives_are_exact_and_agree_with_central_differences() {
                 p.get_directional_derivative(&run(vr::ETA_DDOT, 5), &[*known], &[1.0], &mut ddot),
                 OK
             );
-            let (_, dy) = library
+            let (_, (dy, _)) = library
                 .outputs_directional(t, &x, &force, dx, dtau)
                 .unwrap();
             assert_eq!(&ddot[..], dy.eta_ddot.as_slice());

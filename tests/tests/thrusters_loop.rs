@@ -12,7 +12,7 @@
 use fmu_host::alloc::{CountingAllocator, allocations};
 use uuv::Vector5;
 use uuv::control::{ControlOutput, Controller, ControllerState, Ftdsmc, Measurement, Pd};
-use uuv::plant::{Plant, PlantOutputs, PlantState, Start};
+use uuv::plant::{Plant, PlantOutputs, Stepper};
 use uuv::scenario::PaperReference;
 use uuv::sim::{Sample, SimConfig};
 use uuv::thrusters::{AllocationMethod, ThrusterConfig, ThrusterOutputs, Thrusters};
@@ -155,9 +155,7 @@ fn through_fmus(fmus: &(Fmu, Fmu, Fmu), case: &Case) -> Recorded {
 /// The plain-Rust reference of the three-FMU loop: the library's plant, controller and
 /// thrusters, each holding what its FMU holds, called in the fmpy master's order.
 struct Reference {
-    plant: Plant,
-    state: PlantState,
-    start: Option<Start>,
+    plant: Stepper,
     law: Controller,
     law_state: ControllerState,
     reference: PaperReference,
@@ -193,9 +191,7 @@ impl Reference {
             tc.failed[case.failed as usize - 1] = true;
         }
         Reference {
-            plant: Plant::new(&config.plant).unwrap(),
-            state: config.initial,
-            start: None,
+            plant: Stepper::new(Plant::new(&config.plant).unwrap(), config.initial),
             law,
             law_state: law.initial_state(),
             reference: config.reference,
@@ -215,14 +211,9 @@ impl Reference {
 
     /// The plant's outputs at t_state.
     fn plant_outputs(&self) -> PlantOutputs {
-        self.plant
-            .outputs_from(
-                self.start.as_ref(),
-                self.t_state,
-                &self.state,
-                &self.tau_plant,
-            )
-            .unwrap()
+        let (out, _) = self.plant.outputs(self.t_state, &self.tau_plant).unwrap();
+        out.check_finite().unwrap();
+        out
     }
 
     fn controller_outputs(&self) -> ControlOutput {
@@ -265,9 +256,7 @@ impl Reference {
         let (s, t) = self.sample(true);
         let tk = self.k as f64 * H;
         self.tau_plant = t.tau;
-        self.plant
-            .step_from(&mut self.start, &mut self.state, tk, H, &self.tau_plant)
-            .map_err(|_| ())?;
+        self.plant.step(tk, H, &self.tau_plant).map_err(|_| ())?;
         let r = self.reference.sample(tk);
         self.law
             .advance(&mut self.law_state, &self.inputs, &r, H)

@@ -26,8 +26,9 @@
 //! 4. [`error`]: [`ModelError`] and the finiteness check;
 //! 5. [`vehicle`]: kinematics and kinetics (eqs. 1-2) and their tangents, the pitch domain;
 //! 6. [`scenario`]: the paper's reference trajectory and disturbance;
-//! 7. [`plant`]: the vehicle under the disturbance, integrated with RK4; its directional
-//!    derivatives, event indicators and nominals for Model Exchange;
+//! 7. [`plant`]: the vehicle under the disturbance: its dynamics at an instant (derivative,
+//!    outputs, their directional derivatives, event indicators: what Model Exchange
+//!    integrates) and the RK4 [`plant::Stepper`] (what a Co-Simulation step runs);
 //! 8. [`control`]: the FTDSMC and PD controllers and their step bounds;
 //! 9. [`noise`]: the optional current and measurement noise;
 //! 10. [`thrusters`]: the thruster allocation and dynamics;

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use crate::Vector5;
 use crate::control::{ControlOutput, Controller, ControllerState, Ftdsmc, Measurement, Pd};
 use crate::error::ModelError;
-use crate::plant::{Plant, PlantConfig, PlantOutputs, PlantState, Start};
+use crate::plant::{Plant, PlantConfig, PlantOutputs, PlantState, Stepper};
 use crate::scenario::{PaperReference, ReferenceSample};
 
 /// Settling threshold of the metrics [m or rad].
@@ -149,8 +149,8 @@ pub fn trajectory_hash(samples: &[Sample]) -> u64 {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ClosedLoop<R = PaperReference> {
     pub config: SimConfig<R>,
-    plant: Plant,
-    pub plant_state: PlantState,
+    /// The plant and its state (`plant.x`), as the plant FMU holds them.
+    pub plant: Stepper,
     pub controller_state: ControllerState,
     /// The tau the plant currently holds (tau_{k-1}); zero before the first step.
     pub tau_applied: Vector5,
@@ -160,21 +160,16 @@ pub struct ClosedLoop<R = PaperReference> {
     /// An FMU slave evaluates its outputs at this time, which can differ from k h by an
     /// ulp; mirroring it keeps this loop bit-identical to the FMUs under any master.
     pub t_state: f64,
-    /// The plant's [`Start`] at the end of the last step (what its outputs and next step
-    /// begin with), as the plant FMU keeps it.
-    plant_start: Option<Start>,
 }
 
 impl<R: ReferenceTrajectory + Copy> ClosedLoop<R> {
     pub fn new(config: SimConfig<R>) -> Result<Self, ModelError> {
         Ok(ClosedLoop {
-            plant: Plant::new(&config.plant)?,
-            plant_state: config.initial,
+            plant: Stepper::new(Plant::new(&config.plant)?, config.initial),
             controller_state: config.controller.initial_state(),
             tau_applied: Vector5::zeros(),
             k: 0,
             t_state: 0.0,
-            plant_start: None,
             config,
         })
     }
@@ -188,12 +183,8 @@ impl<R: ReferenceTrajectory + Copy> ClosedLoop<R> {
     /// evaluated at the slaves' own time `t_state` as an FMU does.
     pub fn sample(&self) -> Result<Sample, ModelError> {
         let t = self.t_state;
-        let plant = self.plant.outputs_from(
-            self.plant_start.as_ref(),
-            t,
-            &self.plant_state,
-            &self.tau_applied,
-        )?;
+        let (plant, _) = self.plant.outputs(t, &self.tau_applied)?;
+        plant.check_finite()?;
         let meas = Measurement {
             eta: plant.eta,
             eta_dot: plant.eta_dot,
@@ -214,13 +205,7 @@ impl<R: ReferenceTrajectory + Copy> ClosedLoop<R> {
         // The step runs from the master's t_k, like fmi2DoStep(t_k, h).
         let (t, h) = (self.time(), self.config.h);
         self.tau_applied = sample.control.tau;
-        self.plant.step_from(
-            &mut self.plant_start,
-            &mut self.plant_state,
-            t,
-            h,
-            &self.tau_applied,
-        )?;
+        self.plant.step(t, h, &self.tau_applied)?;
         let p = &sample.plant;
         let meas = Measurement {
             eta: p.eta,

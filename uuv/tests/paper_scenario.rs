@@ -98,7 +98,7 @@ fn runs_are_bit_identical_and_resumable() {
         let mut second = ClosedLoop::new(config).unwrap();
         let saved = serde_json::to_string(&first).unwrap();
         let restored: ClosedLoop = serde_json::from_str(&saved).unwrap();
-        second.plant_state = restored.plant_state;
+        second.plant.x = restored.plant.x;
         second.controller_state = restored.controller_state;
         second.tau_applied = restored.tau_applied;
         second.k = restored.k;

@@ -72,17 +72,19 @@ impl Plant {
         }
     }
 
-    /// (y, dy): y = [`Plant::outputs`]`(t, x, tau)` bit for bit, and the directional
-    /// derivative of every output: d eta = dx.eta, d nu = dx.nu, d eta_dot and d nu_dot as in
-    /// [`Plant::derivative_directional`], d tau_d = 0 and, from eta_ddot = J nu_dot +
-    /// J_dot(eta_dot) nu,
+    /// ((y, nu_dot), (dy, d nu_dot)): (y, nu_dot) = [`Plant::outputs`]`(t, x, tau)` bit for
+    /// bit, and the directional derivative of every output: d eta = dx.eta, d nu = dx.nu,
+    /// d eta_dot and d nu_dot as in [`Plant::derivative_directional`], d tau_d = 0 and, from
+    /// eta_ddot = J nu_dot + J_dot(eta_dot) nu,
     ///
     /// ```text
     ///     d eta_ddot = J d nu_dot + J_dot(d_eta) nu_dot
     ///                + J_dot(d eta_dot) nu + J_dot(eta_dot) d_nu + (dJ_dot/d eta . d_eta) nu.
     /// ```
     ///
-    /// Same errors as [`Plant::outputs`], and `NonFinite` when d eta_ddot is not finite.
+    /// Same errors as [`Plant::outputs`], and `NonFinite` when eta_ddot or d eta_ddot is not
+    /// finite.
+    #[allow(clippy::type_complexity)]
     pub fn outputs_directional(
         &self,
         t: f64,
@@ -90,12 +92,11 @@ impl Plant {
         tau: &Vector5,
         dx: &PlantState,
         dtau: &Vector5,
-    ) -> Result<(PlantOutputs, PlantOutputs), ModelError> {
+    ) -> Result<((PlantOutputs, Vector5), (PlantOutputs, Vector5)), ModelError> {
         let start = self.start(t, x)?;
-        // A start at (t, x) changes no bit of the outputs (`Plant::outputs_from`).
-        let y = self.outputs_from(Some(&start), t, x, tau)?;
+        let (y, nu_dot) = self.outputs_at(&start, x, tau);
+        y.check_finite()?;
         let att = &start.attitude;
-        let nu_dot = self.derivative_at(att, x, &(tau + y.tau_d)).nu;
         let d = self.derivative_tangent_at(att, x, dx, dtau);
         let d_eta_ddot = att.j_mul_tangent(&nu_dot, &dx.eta, &d.nu)
             + att.j_dot_mul_tangent(&y.eta_dot, &x.nu, &dx.eta, &d.eta, &dx.nu);
@@ -107,7 +108,7 @@ impl Plant {
             eta_ddot: d_eta_ddot,
             tau_d: Vector5::zeros(),
         };
-        Ok((y, dy))
+        Ok(((y, nu_dot), (dy, d.nu)))
     }
 
     /// The event indicators of the validity bounds at x, positive while x is valid:
@@ -116,7 +117,7 @@ impl Plant {
     /// - z_{1+i} = nu_max_i - |nu_i| for i = 0..5 (the speed bound `nu_max`).
     ///
     /// z_0 >= 0 exactly when `check_attitude` accepts eta and every z_{1+i} >= 0 exactly when
-    /// [`Plant::check_speed`] accepts nu: the Co-Simulation step (`Plant::step`) is refused
+    /// [`Plant::check_speed`] accepts nu: the Co-Simulation step (`Stepper::step`) is refused
     /// exactly when a z is negative at its end. The sign is exact, not rounded away: a float
     /// difference a - b is zero only for a = b and otherwise has the sign of the exact
     /// difference. A bound is valid when reached (z = 0), refused an ulp beyond it; a NaN

@@ -5,6 +5,7 @@
 
 use super::*;
 use crate::plant::PlantConfig;
+use crate::plant::Stepper;
 use crate::scenario::Disturbance;
 use crate::vehicle::{VehicleParams, check_attitude};
 use std::ops::{Add, Div, Mul, Neg, Sub};
@@ -326,7 +327,7 @@ fn central_rows(
         };
         let taus = tau + dtau * s;
         let d = p.derivative(t, &xs, &taus).unwrap();
-        rows(&d, &p.outputs(t, &xs, &taus).unwrap())
+        rows(&d, &p.outputs(t, &xs, &taus).unwrap().0)
     };
     let (ahead, behind) = (at(h), at(-h));
     std::array::from_fn(|r| (ahead[r] - behind[r]) / (2.0 * h))
@@ -364,13 +365,19 @@ fn directional_derivatives_match_dual_numbers_and_central_differences() {
         for k in 0..15 {
             let (dx, dtau) = direction(k);
             let (f, df) = p.derivative_directional(t, &x, &tau, &dx, &dtau).unwrap();
-            let (y, dy) = p.outputs_directional(t, &x, &tau, &dx, &dtau).unwrap();
+            let ((y, nu_dot), (dy, d_nu_dot)) =
+                p.outputs_directional(t, &x, &tau, &dx, &dtau).unwrap();
+            assert!(
+                same_bits(&nu_dot, &y0.1) && same_bits(&d_nu_dot, &df.nu),
+                "{point}"
+            );
+            let y0 = &y0.0;
             assert!(
                 same_bits(&f.eta, &f0.eta) && same_bits(&f.nu, &f0.nu),
                 "{point}"
             );
             let fields = |o: &PlantOutputs| [o.eta, o.nu, o.eta_dot, o.eta_ddot, o.tau_d];
-            for (a, b) in fields(&y).iter().zip(fields(&y0).iter()) {
+            for (a, b) in fields(&y).iter().zip(fields(y0).iter()) {
                 assert!(same_bits(a, b), "point {point}: outputs {a} vs {b}");
             }
             let r = rows(&df, &dy);
@@ -436,7 +443,7 @@ fn the_dual_number_transcription_evaluates_the_model() {
         let (eta_dot, nu_dot) = eqs.rhs(&arr(&x.eta), &arr(&x.nu), &arr(&tau));
         let (_, eta_ddot) = eqs.outputs(&arr(&x.eta), &arr(&x.nu), &arr(&tau));
         let f = p.derivative(t, &x, &tau).unwrap();
-        let y = p.outputs(t, &x, &tau).unwrap();
+        let (y, _) = p.outputs(t, &x, &tau).unwrap();
         for (mine, model) in [(eta_dot, f.eta), (nu_dot, f.nu), (eta_ddot, y.eta_ddot)] {
             let mine = Vector5::from(mine);
             let err = (mine - model).abs().max() / model.abs().max().max(1.0);
@@ -500,12 +507,14 @@ fn event_indicators_change_sign_where_the_step_is_refused() {
     let mut x = PlantState::default();
     x.nu[0] = 9.9;
     let push = Vector5::new(1e5, 0.0, 0.0, 0.0, 0.0);
-    let err = p.step(&mut x.clone(), 0.0, 1e-3, &push).unwrap_err();
+    let err = Stepper::new(p, x).step(0.0, 1e-3, &push).unwrap_err();
     assert!(matches!(err, ModelError::SpeedLimit { axis: 0, .. }));
     // the step's one RK4 sub-step, without the checks at its end
     let end = p.rk4(&p.start(0.0, &x).unwrap(), 1e-3, &x, &push).unwrap();
     assert!(p.event_indicators(&end)[1] < 0.0, "{end:?}");
-    p.step(&mut x, 0.0, 1e-3, &Vector5::zeros()).unwrap();
+    let mut s = Stepper::new(p, x);
+    s.step(0.0, 1e-3, &Vector5::zeros()).unwrap();
+    let x = s.x;
     assert!(p.event_indicators(&x).iter().all(|z| *z > 0.0));
     let mut nan = PlantState::default();
     nan.eta[3] = f64::NAN;
