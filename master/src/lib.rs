@@ -19,6 +19,8 @@
 //! references by the rule of `fmi3_export::vrs`.
 
 pub mod campaign;
+pub mod exchange;
+pub mod solver;
 
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi3_export::fmu_core::VarType;
