@@ -12,6 +12,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use fmu_host::fmi2::Fmu;
 use uuv::Vector5;
 use uuv::plant::{Plant, PlantConfig, PlantState, Stepper};
+use uuv::scenario::Disturbance;
 use uuv_fmu_vr::plant::vr;
 
 const N: usize = 1024;
@@ -63,12 +64,28 @@ fn bench(c: &mut Criterion) {
             )
         })
     });
+    // One step of h = max_step (one RK4 sub-step) along the trajectory under the fixed force,
+    // the disturbance off, restarted every 1,000 steps: what `c_abi/do_step_one_substep`
+    // below runs inside the FMU.
+    let calm = Plant::new(&PlantConfig {
+        disturbance: Disturbance {
+            enabled: false,
+            ..Disturbance::default()
+        },
+        ..PlantConfig::default()
+    })
+    .unwrap();
+    let mut stepper = Stepper::new(calm, PlantState::default());
+    let mut k = 0;
     g.bench_function("library/rk4_substep", |b| {
         b.iter(|| {
-            i = (i + 1) % N;
-            let mut s = Stepper::new(plant, xs[i]);
-            s.step(0.3, H, &tau).unwrap();
-            black_box(s.x)
+            if k == 1000 {
+                stepper = Stepper::new(calm, PlantState::default());
+                k = 0;
+            }
+            stepper.step(k as f64 * H, H, &tau).unwrap();
+            k += 1;
+            black_box(stepper.x.eta)
         })
     });
 
