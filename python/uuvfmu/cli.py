@@ -2,12 +2,13 @@
 and writes the figures and metrics (what `scripts/demo` runs); `uuvfmu campaign` runs a
 robustness campaign on Dask (what `scripts/campaign` runs); `uuvfmu rerun` reruns one of its
 samples with the trajectory recorded; `uuvfmu linearize` linearizes the plant at an operating
-point through its Model Exchange directional derivatives (A, B, C, D, eigenvalues).
+point through its Model Exchange directional derivatives (A, B, C, D, eigenvalues); `uuvfmu
+fmus --list` says where the FMUs and the worker program are found.
 
 The FMUs come from --fmu-dir, else $UUV_FMU_DIR, else the target/fmu of the checkout that
-contains the current directory (the campaign's worker program: $UUV_CAMPAIGN_WORKER, else that
-checkout's target/release or target/debug build); every command prints them (paths and GUIDs)
-on its first line."""
+contains the current directory, else those the installed wheel carries (the campaign's worker
+program: $UUV_CAMPAIGN_WORKER, else that checkout's target/release or target/debug build, else
+the wheel's); every command prints them (paths and GUIDs) on its first line."""
 from __future__ import annotations
 
 import argparse
@@ -52,7 +53,18 @@ def parser() -> argparse.ArgumentParser:
                         description=linearize.__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     linearize.add_arguments(lz)
     lz.set_defaults(run=linearize.run, uses=_linearize_uses)
+    f = sub.add_parser("fmus", parents=[common], help="where the FMUs and the worker program are found",
+                       description="Prints the FMU folder the lookup rule chooses (and which step chose "
+                                   "it), each FMU of both FMI versions with its GUID, and the campaign's "
+                                   "worker program.")
+    f.add_argument("--list", action="store_true", help="list them (the default)")
+    f.set_defaults(run=_list_fmus, uses=lambda a: None)
     return ap
+
+
+def _list_fmus(a: argparse.Namespace) -> int:
+    print(fmus.listing(), end="")
+    return 0
 
 
 # What each command uses: the FMUs (names in the FMU folder) and whether the worker program.

@@ -14,7 +14,9 @@ silent fallback to a later step):
 3. the checkout that contains the current working directory (the nearest folder at or above
    it with a Cargo.toml declaring [workspace] and a python/uuvfmu/ folder): its target/fmu,
    and its target/release/uuv-campaign-worker, else target/debug/uuv-campaign-worker;
-4. the FMUs packaged with the installed package (`packaged_fmu_dir`): none yet.
+4. what the installed package carries (a wheel of scripts/dist): the FMUs in
+   uuvfmu/_bundled/fmu/ (`packaged_fmu_dir`) and the worker in uuvfmu/_bundled/bin/
+   (`packaged_worker`); a development install carries none.
 
 Never the checkout this package happens to be installed from: a user working in another
 checkout (or folder) gets that checkout's FMUs, or an error saying what was tried.
@@ -22,6 +24,8 @@ checkout (or folder) gets that checkout's FMUs, or an error saying what was trie
 from __future__ import annotations
 
 import os
+import platform
+import sys
 import zipfile
 from collections.abc import Iterable
 from dataclasses import dataclass
@@ -44,6 +48,10 @@ WORKER_PROGRAM = "uuv-campaign-worker"
 CHECKOUT_FMU_DIR = Path("target") / "fmu"
 CHECKOUT_WORKERS = (Path("target") / "release" / WORKER_PROGRAM, Path("target") / "debug" / WORKER_PROGRAM)
 BUILD_FMUS = "scripts/build-fmus"
+# What a wheel of scripts/dist carries, inside the installed package.
+BUNDLED = Path(__file__).parent / "_bundled"
+# The FMU ids, each in FMI 2.0 (<dir>/<id>.fmu) and FMI 3.0 (<dir>/fmi3/<id>.fmu).
+FMU_IDS = ("uuv_plant", "uuv_controller", "uuv_thrusters")
 BUILD_WORKER = f"cargo build --release -p uuv-master --bin {WORKER_PROGRAM}"
 
 # The folder given with --fmu-dir (set_fmu_dir), for the functions called without `explicit`.
@@ -130,14 +138,102 @@ def find_checkout(start: PathArg | None = None) -> Path | None:
 
 
 def packaged_fmu_dir() -> Path | None:
-    """Step 4 of the rule: FMUs shipped inside the installed package (a future wheel).
+    """Step 4 of the rule: the FMUs shipped inside the installed package (a wheel).
 
     Returns
     -------
     Path or None
-        None: the package carries no FMUs yet. A wheel that does returns its folder here.
+        uuvfmu/_bundled/fmu of the installed package, or None when it carries no FMUs (a
+        development install).
     """
+    d = BUNDLED / "fmu"
+    return d if d.is_dir() else None
+
+
+def _program_name() -> str:
+    return WORKER_PROGRAM + (".exe" if sys.platform == "win32" else "")
+
+
+def packaged_worker() -> Path | None:
+    """Step 4 of the rule for the worker: the program shipped inside the installed package.
+
+    Returns
+    -------
+    Path or None
+        uuvfmu/_bundled/bin/uuv-campaign-worker of the installed package, or None when it
+        carries none.
+    """
+    p = BUNDLED / "bin" / _program_name()
+    return p if p.is_file() else None
+
+
+def host_platform() -> str:
+    """This machine's platform as the worker programs are named by: "<os>-<arch>".
+
+    Returns
+    -------
+    str
+        e.g. "linux-x86_64", "linux-aarch64", "windows-x86_64", "darwin-aarch64".
+    """
+    system = {"win32": "windows"}.get(sys.platform, sys.platform)
+    machine = platform.machine().lower()
+    machine = {"amd64": "x86_64", "arm64": "aarch64"}.get(machine, machine)
+    return f"{system}-{machine}"
+
+
+# ELF e_machine and PE Machine values of the architectures the worker is built for.
+_ELF_MACHINES = {62: "x86_64", 183: "aarch64"}
+_PE_MACHINES = {0x8664: "x86_64", 0xAA64: "aarch64"}
+
+
+def program_platform(program: PathArg) -> str | None:
+    """The platform an executable is built for, from its header ("<os>-<arch>").
+
+    Parameters
+    ----------
+    program : str or os.PathLike
+        The file.
+
+    Returns
+    -------
+    str or None
+        "linux-<arch>" for an ELF file, "windows-<arch>" for a PE file, None when the header
+        is neither or names another architecture.
+    """
+    with open(program, "rb") as f:
+        head = f.read(4096)
+    if head[:4] == b"\x7fELF" and len(head) >= 20:
+        arch = _ELF_MACHINES.get(int.from_bytes(head[18:20], "little"))
+        return f"linux-{arch}" if arch else None
+    if head[:2] == b"MZ" and len(head) >= 0x40:
+        pe = int.from_bytes(head[0x3C:0x40], "little")
+        if head[pe:pe + 4] == b"PE\0\0":
+            arch = _PE_MACHINES.get(int.from_bytes(head[pe + 4:pe + 6], "little"))
+            return f"windows-{arch}" if arch else None
     return None
+
+
+def check_runs_here(program: PathArg, source: str) -> None:
+    """Refuses a worker program built for another platform than this machine's.
+
+    Parameters
+    ----------
+    program : str or os.PathLike
+        The worker program.
+    source : str
+        Where it came from (for the message), e.g. "$UUV_CAMPAIGN_WORKER".
+
+    Raises
+    ------
+    NotFoundError
+        When its header names another platform (or none this package knows), naming both.
+    """
+    built, here = program_platform(program), host_platform()
+    if built != here:
+        raise NotFoundError(
+            f"{program} (from {source}) is a program for {built or 'an unknown platform'}, and "
+            f"this machine is {here}: install the uuvfmu wheel built for {here}, or build the "
+            f"worker here with `{BUILD_WORKER}`")
 
 
 def _no_checkout(cwd: Path) -> str:
@@ -266,7 +362,8 @@ def controller3(explicit: PathArg | None = None) -> Path:
 
 def locate_worker() -> Found:
     """The campaign's worker program by the lookup rule: $UUV_CAMPAIGN_WORKER, else the
-    checkout of the current directory's target/release/, else its target/debug/ build.
+    checkout of the current directory's target/release/, else its target/debug/ build, else
+    the program the installed package carries; refused when built for another platform.
 
     Returns
     -------
@@ -276,8 +373,14 @@ def locate_worker() -> Found:
     Raises
     ------
     NotFoundError
-        When the step that applies gives no existing program.
+        When the step that applies gives no existing program, or one for another platform.
     """
+    found = _locate_worker()
+    check_runs_here(found.path, found.source)
+    return found
+
+
+def _locate_worker() -> Found:
     env = os.environ.get(WORKER_ENV)
     if env:
         p = Path(env).absolute()
@@ -288,14 +391,85 @@ def locate_worker() -> Found:
     cwd = Path.cwd()
     root = find_checkout(cwd)
     if root is None:
-        raise NotFoundError(f"no {WORKER_PROGRAM}: ${WORKER_ENV} not set, and {_no_checkout(cwd)}. Run "
-                            f"from a checkout where `{BUILD_WORKER}` has built it, or set {WORKER_ENV}")
+        packaged = packaged_worker()
+        if packaged is not None:
+            return Found(packaged, "the installed package")
+        raise NotFoundError(f"no {WORKER_PROGRAM}: ${WORKER_ENV} not set, {_no_checkout(cwd)}, and "
+                            f"the installed uuvfmu carries none (a development install; the wheels "
+                            f"of scripts/dist do, for {host_platform()} among others). Run from a "
+                            f"checkout where `{BUILD_WORKER}` has built it, or set {WORKER_ENV}")
     tried = [root / w for w in CHECKOUT_WORKERS]
     for p in tried:
         if p.is_file():
             return Found(p, f"checkout {root}", root)
     raise NotFoundError(f"no {WORKER_PROGRAM} in checkout {root} (tried {', '.join(map(str, tried))}): "
                         f"run scripts/campaign, or `{BUILD_WORKER}` in {root}")
+
+
+def path(fmu: str, fmi: int = 2, explicit: PathArg | None = None) -> Path:
+    """An FMU by id and FMI version, by the lookup rule.
+
+    Parameters
+    ----------
+    fmu : str
+        "uuv_plant", "uuv_controller" or "uuv_thrusters" (a ".fmu" suffix is accepted).
+    fmi : int
+        2 (FMI 2.0, <folder>/<id>.fmu) or 3 (FMI 3.0, <folder>/fmi3/<id>.fmu).
+    explicit : str or os.PathLike or None
+        Step 1; None uses the folder of `set_fmu_dir`, if any.
+
+    Returns
+    -------
+    Path
+        The absolute path of the existing file.
+
+    Raises
+    ------
+    ValueError
+        For an unknown id or version.
+    NotFoundError
+        When no step gives a folder, or the file is not in the folder chosen.
+    """
+    name = fmu.removesuffix(".fmu")
+    if name not in FMU_IDS:
+        raise ValueError(f"unknown FMU {fmu!r}: one of {', '.join(FMU_IDS)}")
+    if fmi not in (2, 3):
+        raise ValueError(f"fmi = {fmi!r}: 2 (FMI 2.0) or 3 (FMI 3.0)")
+    return require(f"{name}.fmu" if fmi == 2 else f"{FMI3_SUBDIR}/{name}.fmu", explicit)
+
+
+def listing(explicit: PathArg | None = None) -> str:
+    """What `uuvfmu fmus --list` prints: the FMU folder and the step that chose it, each FMU of
+    both versions (path and GUID, or "missing"), and the worker program (or why there is none).
+
+    Parameters
+    ----------
+    explicit : str or os.PathLike or None
+        Step 1; None uses the folder of `set_fmu_dir`, if any.
+
+    Returns
+    -------
+    str
+        Lines ending in a line break.
+
+    Raises
+    ------
+    NotFoundError
+        When no step of the rule gives an FMU folder.
+    """
+    found = locate_fmu_dir(explicit)
+    lines = [f"FMU folder: {found.path} (from {found.source})"]
+    for fmi in (2, 3):
+        for fmu_id in FMU_IDS:
+            p = found.path / (f"{fmu_id}.fmu" if fmi == 2 else f"{FMI3_SUBDIR}/{fmu_id}.fmu")
+            what = f"{p} (guid {guid(p)})" if p.is_file() else f"{p}: missing"
+            lines.append(f"  FMI {fmi}.0 {fmu_id}: {what}")
+    try:
+        w = locate_worker()
+        lines.append(f"worker: {w.path} (from {w.source}, {host_platform()})")
+    except NotFoundError as e:
+        lines.append(f"worker: none ({e})")
+    return "".join(line + "\n" for line in lines)
 
 
 def guid(fmu: PathArg) -> str:

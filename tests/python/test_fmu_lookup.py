@@ -143,12 +143,12 @@ def test_the_worker_comes_from_the_environment_else_the_checkouts_release_else_d
     for p in (debug, release):
         p.parent.mkdir(parents=True, exist_ok=True)
     try:
-        debug.write_text("")
+        _program_here(debug)
         assert worker_program() == debug
-        release.write_text("")
+        _program_here(release)
         assert worker_program() == release
         elsewhere = tmp_path / fmus.WORKER_PROGRAM
-        elsewhere.write_text("")
+        _program_here(elsewhere)
         clean_env.setenv(fmus.WORKER_ENV, str(elsewhere))
         assert worker_program() == elsewhere
         clean_env.setenv(fmus.WORKER_ENV, str(tmp_path / "missing"))
@@ -157,6 +157,83 @@ def test_the_worker_comes_from_the_environment_else_the_checkouts_release_else_d
     finally:
         shutil.rmtree(other / "target" / "debug")
         shutil.rmtree(other / "target" / "release")
+
+
+def _program_here(p: Path) -> None:
+    """A file with the header of a program for this machine (the first bytes of the running
+    Python's executable): what the lookup checks before it hands a worker out."""
+    p.write_bytes(Path(sys.executable).resolve().read_bytes()[:4096])
+
+
+def _program_for(p: Path, arch: str) -> None:
+    """An ELF header for `arch` ("x86_64" or "aarch64")."""
+    head = bytearray(Path(sys.executable).resolve().read_bytes()[:64])
+    head[18:20] = {"x86_64": 62, "aarch64": 183}[arch].to_bytes(2, "little")
+    p.write_bytes(bytes(head))
+
+
+def test_a_worker_for_another_platform_is_refused_by_name(clean_env, tmp_path):
+    clean_env.chdir(tmp_path)
+    other_arch = "aarch64" if fmus.host_platform() == "linux-x86_64" else "x86_64"
+    foreign = tmp_path / fmus.WORKER_PROGRAM
+    _program_for(foreign, other_arch)
+    clean_env.setenv(fmus.WORKER_ENV, str(foreign))
+    with pytest.raises(fmus.NotFoundError) as e:
+        worker_program()
+    msg = str(e.value)
+    assert f"a program for linux-{other_arch}" in msg and f"this machine is {fmus.host_platform()}" in msg
+    (tmp_path / "text").write_text("#!/bin/sh\n")
+    clean_env.setenv(fmus.WORKER_ENV, str(tmp_path / "text"))
+    with pytest.raises(fmus.NotFoundError, match="a program for an unknown platform"):
+        worker_program()
+
+
+def _bundle(folder: Path) -> Path:
+    """A copy of what a wheel carries (uuvfmu/_bundled/) made from this checkout's build."""
+    b = folder / "_bundled"
+    (b / "fmu" / fmus.FMI3_SUBDIR).mkdir(parents=True)
+    (b / "bin").mkdir()
+    for fmu_id in fmus.FMU_IDS:
+        shutil.copy(REPO / "target" / "fmu" / f"{fmu_id}.fmu", b / "fmu")
+        shutil.copy(REPO / "target" / "fmu" / fmus.FMI3_SUBDIR / f"{fmu_id}.fmu", b / "fmu" / fmus.FMI3_SUBDIR)
+    _program_here(b / "bin" / fmus.WORKER_PROGRAM)
+    return b
+
+
+def test_what_the_package_carries_is_the_last_step(other, clean_env, tmp_path):
+    bundled = _bundle(tmp_path / "pkg")
+    clean_env.setattr(fmus, "BUNDLED", bundled)
+    outside = tmp_path / "outside"
+    outside.mkdir()
+    clean_env.chdir(outside)
+    assert fmus.locate_fmu_dir().source == "the installed package"
+    assert fmus.path("uuv_plant") == bundled / "fmu" / fmus.PLANT
+    assert fmus.path("uuv_controller.fmu", fmi=3) == bundled / "fmu" / fmus.FMI3_SUBDIR / fmus.CONTROLLER
+    assert worker_program() == bundled / "bin" / fmus.WORKER_PROGRAM
+    listing = fmus.listing()
+    assert f"FMU folder: {bundled / 'fmu'} (from the installed package)" in listing
+    assert "missing" not in listing and "worker: " + str(bundled / "bin" / fmus.WORKER_PROGRAM) in listing
+    with pytest.raises(ValueError, match="unknown FMU"):
+        fmus.path("uuv_rudder")
+    with pytest.raises(ValueError, match="fmi = 4"):
+        fmus.path("uuv_plant", fmi=4)
+    # a checkout, the environment and an explicit path all come before it
+    clean_env.chdir(other)
+    assert fmus.plant() == other / "target" / "fmu" / fmus.PLANT
+    clean_env.chdir(outside)
+    clean_env.setenv(fmus.FMU_DIR_ENV, str(other / "target" / "fmu"))
+    assert fmus.plant() == other / "target" / "fmu" / fmus.PLANT
+    assert fmus.plant(bundled / "fmu") == bundled / "fmu" / fmus.PLANT
+
+
+def test_uuvfmu_fmus_lists_the_fmus_and_the_worker(other, tmp_path):
+    r = _run([sys.executable, "-m", "uuvfmu.cli", "fmus", "--list"], cwd=other, env=_env())
+    assert r.returncode == 0, r.stderr
+    assert f"FMU folder: {other / 'target' / 'fmu'} (from checkout {other})" in r.stdout
+    for fmu_id in fmus.FMU_IDS:
+        assert f"FMI 2.0 {fmu_id}: {other / 'target' / 'fmu' / (fmu_id + '.fmu')} (guid " in r.stdout
+        assert f"FMI 3.0 {fmu_id}: " in r.stdout
+    assert "worker: none (no uuv-campaign-worker in checkout" in r.stdout
 
 
 # ----------------------------------------------------------------------------- the scripts
@@ -235,7 +312,7 @@ def test_the_command_names_its_checkouts_fmus_on_its_first_line(other, tmp_path)
 def test_the_campaign_names_the_worker_its_checkout_built(other, tmp_path):
     release = other / "target" / "release" / fmus.WORKER_PROGRAM
     release.parent.mkdir(parents=True)
-    release.write_text("")
+    _program_here(release)
     try:
         # A configuration that is not TOML: the FMU line, then the command's own error.
         bad = tmp_path / "bad.toml"

@@ -155,6 +155,8 @@ class _RustMaster:
 
     def __init__(self, d: Path) -> None:
         self.dir = d
+        # The client ships its own program: refuse one this machine cannot run, by name.
+        fmus.check_runs_here(d / WORKER_PROGRAM, "the campaign's payload")
         self.proc = subprocess.Popen(
             [str(d / WORKER_PROGRAM), str(d / "plant.fmu"), str(d / "controller.fmu")],
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
