@@ -157,9 +157,9 @@ pub trait Fmi2Export: fmu_core::CoSimulation {
     fn fmi2_xml() -> &'static ModelXml;
 }
 
-/// How the README's variable table names a variable under FMI 2.0 (a
-/// [`fmu_core::ReadmeName`]): `` `tau[1..5]` Real, vr 0..4 ``.
-pub fn readme_name(t: fmu_core::VarType, vr: u32, n: u32, base: &str) -> String {
+/// How docs/VARIABLES.md names a variable under FMI 2.0 (a [`fmu_core::DocName`]):
+/// `` `tau[1..5]` Real, vr 0..4 ``.
+pub fn doc_name(t: fmu_core::VarType, vr: u32, n: u32, base: &str) -> String {
     if n == 1 {
         format!("`{base}` {}, vr {vr}", t.as_str())
     } else {

@@ -152,9 +152,9 @@ pub trait Fmi3Export: fmu_core::CoSimulation {
     }
 }
 
-/// How the README's variable table names a variable under FMI 3.0 (a
-/// [`fmu_core::ReadmeName`]): `` `tau` Float64[5], vr 1000 ``.
-pub fn readme_name(t: fmu_core::VarType, vr: u32, n: u32, base: &str) -> String {
+/// How docs/VARIABLES.md and the documentation page name a variable under FMI 3.0 (a
+/// [`fmu_core::DocName`]): `` `tau` Float64[5], vr 1000 ``.
+pub fn doc_name(t: fmu_core::VarType, vr: u32, n: u32, base: &str) -> String {
     let dims = if n == 1 {
         String::new()
     } else {
@@ -171,12 +171,8 @@ pub fn readme_name(t: fmu_core::VarType, vr: u32, n: u32, base: &str) -> String 
 /// `dir` (the FMU crate's describe binary calls it; `scripts/build-fmus` packs them).
 pub fn write_fmu_files<M: Fmi3Export>(dir: &std::path::Path) -> std::io::Result<()> {
     let x = M::fmi3_xml();
-    let html = M::description().to_html(
-        "FMI 3.0",
-        "Instantiation token",
-        x.token(),
-        Some(readme_name),
-    );
+    let html =
+        M::description().to_html("FMI 3.0", "Instantiation token", x.token(), Some(doc_name));
     fmu_core::generated::write_fmu_files(x.xml(), &html, dir)
 }
 

@@ -1,5 +1,5 @@
 //! Keeping generated files honest: the committed copies of a model description (and the
-//! README's variable tables) must equal what the code generates. A test calls these; with the
+//! variable tables of docs/VARIABLES.md) must equal what the code generates. A test calls these; with the
 //! environment variable `UPDATE_MODEL_DESCRIPTION` set it rewrites the files instead.
 
 use std::path::Path;
@@ -32,22 +32,22 @@ pub fn check_file(path: &Path, content: &str) -> Result<(), String> {
 
 /// The committed copies of an FMU's interface, generated from its variable table: under the
 /// repository `root`, `modelDescription/<id>.xml` (FMI 2.0) and `modelDescription/fmi3/<id>.xml`
-/// hold `fmi2_xml` and `fmi3_xml`, and README.md's section `<id> variables` holds
-/// `readme_table` (or all are rewritten when updating). Every FMU crate's test calls it.
+/// hold `fmi2_xml` and `fmi3_xml`, and the section `<id> variables` of `docs/VARIABLES.md`
+/// holds `variables_table` (or all are rewritten when updating). Every FMU crate's test calls it.
 pub fn check_committed(
     root: &Path,
     id: &str,
     fmi2_xml: &str,
     fmi3_xml: &str,
-    readme_table: &str,
+    variables_table: &str,
 ) -> Result<(), String> {
     let dir = root.join("modelDescription");
     check_file(&dir.join(format!("{id}.xml")), fmi2_xml)?;
     check_file(&dir.join("fmi3").join(format!("{id}.xml")), fmi3_xml)?;
     check_section(
-        &root.join("README.md"),
+        &root.join("docs").join("VARIABLES.md"),
         &format!("{id} variables"),
-        readme_table,
+        variables_table,
     )
 }
 

@@ -21,7 +21,7 @@
 //!   serialized form, tagged with the front end's magic bytes and token (GUID or
 //!   instantiation token), so a blob of the other FMI version or the other FMU is refused.
 //! * **The model description as data**: each front end renders its own XML from it; the
-//!   documentation page and README tables are rendered here (`docs`).
+//!   documentation page and the tables of docs/VARIABLES.md are rendered here (`docs`).
 //!
 //! This crate contains no `unsafe` code.
 //!
@@ -77,9 +77,9 @@ pub mod units;
 mod values;
 
 pub use description::{
-    Array, BooleanVar, Causality, DefaultExperiment, IntegerVar, Kind, ModelDescription,
-    ModelDescriptionBuilder, ReadmeName, RealVar, STANDARD_LOG_CATEGORIES, StringVar, VarType,
-    Variable, fmt_f64,
+    Array, BooleanVar, Causality, DefaultExperiment, DocName, IntegerVar, Kind, ModelDescription,
+    ModelDescriptionBuilder, RealVar, STANDARD_LOG_CATEGORIES, StringVar, VarType, Variable,
+    fmt_f64,
 };
 pub use instance::{
     Api, Dynamic, EventInfo, Failure, FmiBool, HostLog, Instance, LogCategory,

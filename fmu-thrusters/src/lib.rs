@@ -327,10 +327,10 @@ mod tests {
     use super::*;
 
     #[test]
-    fn committed_model_description_and_readme_tables_are_current() {
+    fn committed_model_description_and_variables_page_are_current() {
         let summary = UuvThrusters::description().to_markdown_summary(&[
-            ("FMI 2.0", fmi2_export::readme_name),
-            ("FMI 3.0", fmi3_export::readme_name),
+            ("FMI 2.0", fmi2_export::doc_name),
+            ("FMI 3.0", fmi3_export::doc_name),
         ]);
         fmu_core::generated::check_committed(
             &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(".."),

@@ -321,8 +321,8 @@ def write_thruster_metrics(path: PathArg, rows: Iterable[EnvironmentRow]) -> Pat
 
 
 def thruster_metrics_markdown(path: PathArg) -> str:
-    """The README's table of the runs with thrusters, currents and noise, from
-    thrusters_metrics.csv."""
+    """The table of the runs with thrusters, currents and noise in docs/DEMO.md ("With
+    thrusters, a current and measurement noise"), from thrusters_metrics.csv."""
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f))
     lines = ["| controller | environment | thrusters | worst-axis late RMS | settling [s] "

@@ -90,10 +90,15 @@ def test_every_block_is_classified():
         print(f"{b.id:28} {b.lang or '-':8} {'not run: ' + b.not_run if b.not_run else ('runs' if b in RUNNABLE else 'not code to run')}")
 
 
-def test_the_readmes_examples_are_among_the_runnable_blocks():
-    readme = [b.code for b in RUNNABLE if b.path.name == "README.md"]
-    for needle in ("FMU2Slave(", "FMU3Slave(", "setInt32(", "time_series_real_samples(", "simulate_ssp("):
-        assert any(needle in c for c in readme), needle
+def test_the_host_examples_are_among_the_runnable_blocks():
+    """The README's fmpy loop and docs/HOSTS.md's FMI 3.0, libcosim and fmpy.ssp examples run."""
+    expected = {REPO / "README.md": ("FMU2Slave(",),
+                REPO / "docs" / "HOSTS.md": ("FMU3Slave(", "setInt32(", "time_series_real_samples(",
+                                             "simulate_ssp(")}
+    for path, needles in expected.items():
+        code = [b.code for b in RUNNABLE if b.path == path]
+        for needle in needles:
+            assert any(needle in c for c in code), f"{path.relative_to(REPO)}: {needle}"
 
 
 @pytest.fixture(scope="module")

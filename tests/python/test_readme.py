@@ -1,4 +1,5 @@
-"""The README's fmpy snippet (section "Using the FMUs", "### fmpy (Python)"), run as printed.
+"""The README's fmpy snippet (section "A closed loop in fmpy"), run as printed; and the table of
+docs/DEMO.md that the demo's CSV makes.
 
 The snippet is taken from README.md (the first ```python block under the fmpy heading), run in
 a fresh interpreter from the repository root with the FMU paths pointed at the fixtures' files,
@@ -19,7 +20,8 @@ import numpy as np
 from conftest import REPO, T_END, timed
 
 README = REPO / "README.md"
-HEADING = "### fmpy (Python)"
+DEMO = REPO / "docs" / "DEMO.md"
+HEADING = "## A closed loop in fmpy"
 PRINTED = "tracking error e(100 s):"
 PATHS = {"plant": '"target/fmu/uuv_plant.fmu"', "controller": '"target/fmu/uuv_controller.fmu"'}
 
@@ -75,11 +77,11 @@ def test_snippet_prints_the_error_at_100_s(plant_fmu, controller_fmu, ftdsmc_run
 
 
 def test_thrusters_metrics_table_is_the_committed_csv():
-    """README's table of the runs with thrusters, a current and noise is
+    """docs/DEMO.md's table of the runs with thrusters, a current and noise is
     docs/figures/thrusters_metrics.csv (the demo's file) formatted, not typed by hand."""
     from uuvfmu import results
 
-    text = README.read_text()
+    text = DEMO.read_text()
     begin, end = "<!-- BEGIN thrusters metrics -->\n", "<!-- END thrusters metrics -->"
     assert text.count(begin) == 1 and text.count(end) == 1
     table = text.split(begin, 1)[1].split(end, 1)[0]

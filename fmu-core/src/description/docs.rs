@@ -1,11 +1,11 @@
 //! The model description as documentation: the FMU's `documentation/index.html` and the
-//! Markdown tables of the README.
+//! Markdown tables of docs/VARIABLES.md.
 
 use super::{Kind, ModelDescription, VarType};
 
-/// How a front end names a variable in the README table: (type, first vr, element count,
-/// base name) -> the cell.
-pub type ReadmeName = fn(VarType, u32, u32, &str) -> String;
+/// How a front end names a variable in the variable tables of docs/VARIABLES.md and of its
+/// documentation page: (type, first vr, element count, base name) -> the cell.
+pub type DocName = fn(VarType, u32, u32, &str) -> String;
 
 impl ModelDescription {
     /// A self-contained HTML documentation page (for the .fmu's `documentation/index.html`)
@@ -17,7 +17,7 @@ impl ModelDescription {
         standard: &str,
         token_label: &str,
         token: &str,
-        arrays: Option<ReadmeName>,
+        arrays: Option<DocName>,
     ) -> String {
         let e = html_escape;
         let mut s = String::new();
@@ -112,7 +112,7 @@ impl ModelDescription {
         s
     }
 
-    /// A Markdown table of the variables (for a README).
+    /// A Markdown table of the variables, one row per scalar.
     pub fn to_markdown_table(&self) -> String {
         let mut s = String::from(
             "| Name | Causality | Type | Unit | Start | Min | Max | Description |\n|---|---|---|---|---|---|---|---|\n",
@@ -132,13 +132,13 @@ impl ModelDescription {
         s
     }
 
-    /// The README's variable table: one row per variable of the FMU's interface, each vector
+    /// The variable table of docs/VARIABLES.md: one row per variable of the FMU's interface, each vector
     /// `x[1]..x[n]` folded into one row (units listed once each, equal start/min/max shown
     /// once and differing ones as a list, the descriptions' common part). The first columns
     /// are the names under each FMI version: `names` gives, per version, its column title and
     /// how it names (type, first vr, element count, base name) -- see
-    /// `fmi2_export::readme_name` and `fmi3_export::readme_name`.
-    pub fn to_markdown_summary(&self, names: &[(&str, ReadmeName)]) -> String {
+    /// `fmi2_export::doc_name` and `fmi3_export::doc_name`.
+    pub fn to_markdown_summary(&self, names: &[(&str, DocName)]) -> String {
         let mut s = String::from("|");
         for (title, _) in names {
             s.push_str(&format!(" {title} |"));
@@ -158,7 +158,7 @@ impl ModelDescription {
 
     /// The rows of [`Self::to_markdown_summary`]: the name cells, then causality, unit,
     /// start, min, max and description.
-    fn summary_rows(&self, names: &[(&str, ReadmeName)]) -> Vec<Vec<String>> {
+    fn summary_rows(&self, names: &[(&str, DocName)]) -> Vec<Vec<String>> {
         fn fold(values: Vec<&str>) -> String {
             if values.iter().all(|v| *v == values[0]) {
                 values[0].to_owned()

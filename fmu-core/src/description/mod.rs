@@ -1,6 +1,6 @@
 //! The static interface of a model: its variables, log categories and default experiment,
 //! the builder that validates them, and what the core generates from them: the fast-path
-//! check tables (`checks`), the documentation page and README tables (`docs`). Each front end
+//! check tables (`checks`), the documentation page and the tables of docs/VARIABLES.md (`docs`). Each front end
 //! renders its own modelDescription.xml (and GUID or instantiation token) from this data.
 
 use crate::units::{self, BaseUnit};
@@ -8,7 +8,7 @@ use crate::values::Values;
 
 mod checks;
 mod docs;
-pub use docs::ReadmeName;
+pub use docs::DocName;
 mod validate;
 mod vars;
 mod vector;
