@@ -2,7 +2,7 @@
 //! plant, for every layout and single failure, from the start and during the run, with both
 //! controllers and each actuation: direct allocation, prioritized allocation, prioritized
 //! allocation with the thrusters' `tau_alloc` wired to the controller's `tau_applied`
-//! (README, "Failures"; docs/MODEL.md, "What the thrusters can hold").
+//! (docs/DEMO.md, "Failures"; docs/MODEL.md, "What the thrusters can hold").
 //!
 //! ```text
 //! cargo run --release -p uuv-master --example failures -- [OUT_DIR]

@@ -6,8 +6,8 @@ ftdsmc.csv, pd.csv, fig3_ftdsmc_trajectory.png, fig4_ftdsmc_error.png, fig5_pd_t
 fig6_pd_error.png, control_effort.png, metrics.csv, comparison.csv (every host against the
 FMI 2.0 fmpy run of its controller: max |d eta| per axis) and fmi3_vs_fmi2.csv (per controller and signal: bit
 identical or not, max |difference|); and both controllers with the thruster FMU between them and
-the plant, wired as README "Failures" recommends (the thrusters' tau_alloc to the controller's
-tau_applied), calm, in a 0.2 m/s current and with measurement noise: thrusters_ftdsmc.csv / .png,
+the plant, wired as docs/DEMO.md, "Failures" recommends (the thrusters' tau_alloc to the
+controller's tau_applied), calm, in a 0.2 m/s current and with measurement noise: thrusters_ftdsmc.csv / .png,
 thrusters_pd.csv / .png (commanded vs achieved force, thrusts, power), noise_error.png and
 thrusters_metrics.csv; and the FTDSMC loop once more with the plant as FMI 2.0 Model Exchange
 integrated by CVode, compared with the Co-Simulation (RK4) run: model_exchange.csv (per axis the
@@ -74,7 +74,7 @@ def run_thrusters(out: Path, t_end: float, h: float, every: float, calm: Mapping
     """Both controllers, without and with the thruster FMU between them and the plant
     (controller -> uuv_thrusters -> plant, its defaults: BlueROV2 Heavy, T200 limits,
     prioritized allocation, 50 ms lag; the thrusters' tau_alloc wired to the controller's
-    tau_applied, as README "Failures" recommends), in each of ENVIRONMENTS, plus FTDSMC with thrusters without lag: the metrics
+    tau_applied, as docs/DEMO.md, "Failures" recommends), in each of ENVIRONMENTS, plus FTDSMC with thrusters without lag: the metrics
     (thrusters_metrics.csv), the commanded vs achieved force, the thrusts and the power of the
     calm runs (thrusters_<controller>.png), the true errors under noise (noise_error.png).
     `calm`: the runs without thrusters already made, by controller name. `direct`: the

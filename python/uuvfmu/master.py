@@ -591,10 +591,10 @@ def run_closed_loop(plant_fmu: PathArg, controller_fmu: PathArg, mode: int, t_en
     measurement noise and bias, docs/MODEL.md) instead of the true eta, eta_dot, eta_ddot; the
     metrics are then those of the vehicle's true error e_true.
     tau_applied: with `thrusters_fmu` only (ValueError naming the argument otherwise): wire the
-    thrusters' tau_alloc to the controller's tau_applied at every sample (uuvfmu.wiring; README,
-    "Failures") and initialize the controller with wiring.controller_parameters(tau_applied=True)
-    (tau_applied_wired = true, over any value of `params`); Result.tau_alloc records what the
-    controller got.
+    thrusters' tau_alloc to the controller's tau_applied at every sample (uuvfmu.wiring;
+    docs/DEMO.md, "Failures") and initialize the controller with
+    wiring.controller_parameters(tau_applied=True) (tau_applied_wired = true, over any value of
+    `params`); Result.tau_alloc records what the controller got.
     on_discard: what a discarded step does (an FMU's doStep returning Discard, e.g. the plant at
     its pitch limit: the vehicle capsized). "truncate" (default): the run ends there and the
     Result holds the samples t_0..t_k read before the discarded doStep(t_k, h), with

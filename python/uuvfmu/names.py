@@ -1,7 +1,7 @@
 """Resolve variable names and value references from a modelDescription.xml.
 
 Every name the Python side uses is looked up here, by the one naming rule of the FMUs'
-variable tables (README, "The FMUs' variables"): a name that is not in the model description
+variable tables (docs/VARIABLES.md): a name that is not in the model description
 is an error naming it, never a guess at another spelling.
 
 FMI 2.0 and FMI 3.0: in the FMI 2.0 FMUs a 5-vector is five scalar variables `x[1]`..`x[5]`

@@ -1,7 +1,8 @@
 """The closed loops' connections, by variable name: one definition for the SSP (uuvfmu.ssp), the
 container FMU (uuvfmu.container) and, through the SSP, OSP libcosim (uuvfmu.cosim).
 
-Two loops (docs/ARCHITECTURE.md, "The closed-loop protocol"; README, "With thrusters"):
+Two loops (docs/ARCHITECTURE.md, "The closed-loop protocol"; docs/DEMO.md, "With thrusters, a
+current and measurement noise"):
 
   plant + controller               plant eta, eta_dot, eta_ddot -> controller eta, eta_dot, eta_ddot
                                    controller tau               -> plant tau
@@ -10,7 +11,7 @@ Two loops (docs/ARCHITECTURE.md, "The closed-loop protocol"; README, "With thrus
                                   [thrusters tau_alloc          -> controller tau_applied]
                                    thrusters tau                -> plant tau
 
-The bracketed link is the `tau_applied` wiring (README, "Failures"): the thrusters' tau_alloc, a
+The bracketed link is the `tau_applied` wiring (docs/DEMO.md, "Failures"): the thrusters' tau_alloc, a
 direct feedthrough of their tau_cmd (the force their allocation yields for the command just
 set), goes back to the controller's tau_applied, on which FTDSMC's anti-windup then acts. The
 controller uses it only with the parameters `TAU_APPLIED_PARAMETERS` (tau_applied_wired =

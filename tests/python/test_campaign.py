@@ -644,7 +644,7 @@ def test_the_fmpy_master_gives_the_rust_masters_table_with_the_new_axes(tmp_path
 
 @pytest.mark.parametrize("path", sorted((REPO / "docs" / "campaigns").glob("*.toml")), ids=lambda p: p.name)
 def test_the_documented_campaign_files_are_valid_configurations(path, plant_fmu):
-    """docs/campaigns/*.toml, which the README runs, load without a ConfigError, and have the
+    """docs/campaigns/*.toml, which docs/CAMPAIGN.md runs, load without a ConfigError, and have the
     number of runs their comment states."""
     c = cfg.load(path)
     assert c.samples > 0

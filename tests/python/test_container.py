@@ -139,7 +139,7 @@ def test_thruster_parameters_are_container_parameters(plant_fmu, controller_fmu,
 
 def test_the_tau_applied_container_is_the_master_with_tau_applied_bit_for_bit(
         plant_fmu, controller_fmu, thrusters_fmu, tmp_path):
-    """Thruster 5 failed, where the wiring matters (README, "Failures"), 8 s: every exposed
+    """Thruster 5 failed, where the wiring matters (docs/DEMO.md, "Failures"), 8 s: every exposed
     signal and the thrusters' tau_alloc, bit for bit; and not the unwired master's run."""
     from fmpy.validation import validate_fmu
     from uuvfmu.container import CONTAINER_TAU_APPLIED, build_container

@@ -1,6 +1,6 @@
 """Where the commands and scripts find the FMUs and the campaign's worker program
-(uuvfmu.fmus, README "Where the FMUs are found"), with two checkouts side by side: this one and
-a second one made in tmp_path (the checkout markers and a target/fmu holding copies of this
+(uuvfmu.fmus, docs/HOSTS.md, "Where the FMUs are found"), with two checkouts side by side: this
+one and a second one made in tmp_path (the checkout markers and a target/fmu holding copies of this
 checkout's FMUs, its plant given a GUID of its own so that the two builds can be told apart;
 nothing is built there).
 

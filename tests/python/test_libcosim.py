@@ -200,7 +200,7 @@ def test_libcosim_is_the_jacobi_master_bit_for_bit_at_an_exact_step(loop, plant_
 # any input. Without the wiring it is the Jacobi master (test below), with it libcosim, bit for
 # bit at EXACT_STEP (and, started as fmpy.ssp starts, fmpy.ssp: test_ssp_fmpy.py).
 
-# thruster 5 failed from the start: where the wiring matters (README, "Failures")
+# thruster 5 failed from the start: where the wiring matters (docs/DEMO.md, "Failures")
 FAILED_5 = {"thruster_failed": 5}
 T_TAU = 8.0
 
@@ -338,7 +338,7 @@ def test_with_tau_applied_libcosim_is_not_the_jacobi_master(cosim_tau_applied, p
 
 def test_with_tau_applied_libcosim_tracks_worse_than_the_gauss_seidel_master(plant_fmu, controller_fmu,
                                                                             thrusters_fmu, tmp_path):
-    """What the one-step-late tau_alloc costs (README, "SSP, OSP libcosim and fmpy.ssp"), at the
+    """What the one-step-late tau_alloc costs (docs/HOSTS.md, "SSP, OSP libcosim and fmpy.ssp"), at the
     paper's 1 ms over T_CMP s, worst-axis late RMS of eta - eta_d: the default thrusters in
     libcosim, without the wiring (measured 1.2e-4) and with it (0.24), against the Gauss-Seidel
     fmpy master with it (1.2e-4)."""

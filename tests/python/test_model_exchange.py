@@ -1,5 +1,5 @@
 """The plant as FMI 2.0 Model Exchange (docs/MODEL.md, "Model Exchange: derivatives, Jacobian,
-events"; README, "Model Exchange and linearization"): fmpy validates it and simulates it with
+events"; docs/HOSTS.md, "Model Exchange and linearization"): fmpy validates it and simulates it with
 CVode, its validity events end a simulation, CVode at a tight tolerance gives the Co-Simulation
 RK4 trajectory, the paper's closed loop with the ME plant gives the RK4 run's late RMS, and the
 linearization through its directional derivatives (uuvfmu.linearize) equals central differences

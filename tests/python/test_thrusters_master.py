@@ -120,7 +120,7 @@ CASES = {
                                         "seed": -7}, {}, "gauss-seidel"),
     "pd measured noise jacobi": (2, 10.0, {**sc.NAVIGATION_NOISE, "seed": 99}, {"thruster_failed": 4},
                                  "jacobi"),
-    # the tau_applied wiring, thruster 5 failed (where it matters: README, "Failures"), either
+    # the tau_applied wiring, thruster 5 failed (where it matters: docs/DEMO.md, "Failures"), either
     # coupling; a failure detected late under the five-thruster layout; and with noise
     "ftdsmc failed 5 tau_applied": (1, 8.0, {}, {"thruster_failed": 5}, "gauss-seidel"),
     "ftdsmc failed 5 tau_applied jacobi": (1, 8.0, {}, {"thruster_failed": 5}, "jacobi"),
@@ -168,7 +168,7 @@ def test_the_three_fmu_loop_is_not_the_two_fmu_loop(worker, plant_fmu, controlle
 
 
 def test_tau_applied_changes_the_run_as_in_the_rust_master(worker, plant_fmu, controller_fmu, thrusters_fmu):
-    """Thruster 5 failed, 8 s: FTDSMC without the wiring winds up (README, "Failures": 8-10 m in
+    """Thruster 5 failed, 8 s: FTDSMC without the wiring winds up (docs/DEMO.md, "Failures": 8-10 m in
     surge over 100 s), with it it tracks; both masters agree on both runs (the cases above), and
     the wiring is what separates them. PD ignores tau_applied: the same bits either way."""
     runs = {}

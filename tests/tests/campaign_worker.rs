@@ -260,7 +260,8 @@ fn kept_thruster_instances_give_first_run_bits_after_discards_and_refusals() {
     same_bits(&w.run(&a), &first);
     same_bits(&w.run(&plain), &plain_first);
 
-    // Thruster 5 failed and direct allocation: FTDSMC capsizes in pitch (README, "Failures").
+    // Thruster 5 failed and direct allocation: FTDSMC capsizes in pitch (docs/DEMO.md,
+    // "Failures").
     let capsize = with_thrusters(
         request("c", 10.0, json!({}), json!({"mode": 1})),
         json!({"thruster_failed": 5, "allocation": 1}),

@@ -379,8 +379,8 @@ fn the_three_fmu_loop_gives_the_plain_rust_references_bits() {
 #[test]
 fn a_capsizing_failure_ends_at_the_references_step() {
     // With thruster 5 failed and direct allocation, FTDSMC in the paper scenario capsizes in
-    // pitch within seconds (README, "Failures"): the plant discards the same step the library
-    // refuses.
+    // pitch within seconds (docs/DEMO.md, "Failures"): the plant discards the same step the
+    // library refuses.
     let fmus = fmus();
     for coupling in [Coupling::GaussSeidel, Coupling::Jacobi] {
         let case = Case {

@@ -121,7 +121,7 @@ fn runs_are_bit_identical_and_resumable() {
 /// exp and tanh moved from the platform's libm (glibc) to the `libm` crate, the same on
 /// every platform (uuv/src/math.rs; before: FTDSMC 0xfde7_c006_f245_576b, PD
 /// 0x4368_ad33_cfa7_052f). A deliberate change of its numbers updates them here, once, with
-/// the README metrics and figures regenerated. Being the `libm` crate's, these are the bits
+/// the metrics and figures of docs/DEMO.md regenerated. Being the `libm` crate's, these are the bits
 /// on linux64, win64 and aarch64 alike.
 #[test]
 fn the_paper_runs_are_bit_for_bit_the_recorded_ones() {
