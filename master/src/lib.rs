@@ -219,6 +219,10 @@ pub struct ClosedLoop<P, C, T = NoThrusters> {
     meas: [f64; 15],
     /// The thruster outputs read at the last sample (with thrusters).
     thruster_out: [f64; THRUSTER_OUTPUTS],
+    /// The plant's and the controller's outputs read at the last sample ([`PLANT_OUTPUTS`],
+    /// [`CONTROLLER_OUTPUTS`]).
+    p: [f64; 25],
+    c: [f64; 20],
     /// Wire the thrusters' `tau_alloc` to the controller's `tau_applied` at every sample
     /// ([`ClosedLoop::with_tau_applied`]).
     tau_applied: bool,
@@ -239,6 +243,8 @@ impl<P: CsSlave, C: CsSlave> ClosedLoop<P, C> {
             meas: [0.0; 15],
             thruster_out: [0.0; THRUSTER_OUTPUTS],
             tau_applied: false,
+            p: [0.0; 25],
+            c: [0.0; 20],
         }
     }
 
@@ -259,6 +265,8 @@ impl<P: CsSlave, C: CsSlave> ClosedLoop<P, C> {
             meas: self.meas,
             thruster_out: self.thruster_out,
             tau_applied: self.tau_applied,
+            p: self.p,
+            c: self.c,
         }
     }
 }
@@ -315,17 +323,18 @@ impl<P: CsSlave, C: CsSlave, T: CsSlave> ClosedLoop<P, C, T> {
     /// the controller's outputs (and, with thrusters, set their command and read their
     /// outputs). Err: which call failed and its status.
     pub fn sample(&mut self) -> Result<Sample, (String, Status)> {
-        let p = self.plant_outputs()?;
-        self.set_controller_inputs(&p)?;
-        let c = self.controller_outputs()?;
-        self.command_thrusters(&c)?;
-        Ok(self.record(&p, &c))
+        self.plant_outputs()?;
+        self.set_controller_inputs()?;
+        self.controller_outputs()?;
+        self.command_thrusters()?;
+        Ok(self.record())
     }
 
-    fn plant_outputs(&mut self) -> Result<[f64; 25], (String, Status)> {
-        let mut p = [0.0; 25];
+    /// The plant's outputs into `p` (read in place: returned by value, the 200-byte array
+    /// went through the Result and was copied).
+    fn plant_outputs(&mut self) -> Result<(), (String, Status)> {
         check(
-            self.plant.get_reals(&PLANT_OUTPUTS, &mut p),
+            self.plant.get_reals(&PLANT_OUTPUTS, &mut self.p),
             "plant fmi2GetReal(outputs)",
             self.t_state,
         )?;
@@ -336,17 +345,17 @@ impl<P: CsSlave, C: CsSlave, T: CsSlave> ClosedLoop<P, C, T> {
                 self.t_state,
             )?;
         }
-        Ok(p)
+        Ok(())
     }
 
-    fn set_controller_inputs(&mut self, p: &[f64; 25]) -> Result<(), (String, Status)> {
+    fn set_controller_inputs(&mut self) -> Result<(), (String, Status)> {
         let t = self.t_state;
         // eta, eta_dot, eta_ddot: plant vrs 10..25 = p[0..15] (or the measured block), the
         // controller's inputs 0..15.
         let meas = if self.measured.is_some() {
             &self.meas[..]
         } else {
-            &p[..15]
+            &self.p[..15]
         };
         check(
             self.controller.set_reals(&CONTROLLER_MEASUREMENT, meas),
@@ -368,23 +377,22 @@ impl<P: CsSlave, C: CsSlave, T: CsSlave> ClosedLoop<P, C, T> {
         Ok(())
     }
 
-    fn controller_outputs(&mut self) -> Result<[f64; 20], (String, Status)> {
-        let mut c = [0.0; 20];
+    /// The controller's outputs into `c`.
+    fn controller_outputs(&mut self) -> Result<(), (String, Status)> {
         check(
-            self.controller.get_reals(&CONTROLLER_OUTPUTS, &mut c),
+            self.controller.get_reals(&CONTROLLER_OUTPUTS, &mut self.c),
             "controller fmi2GetReal(tau, e, s, eta_d)",
             self.t_state,
-        )?;
-        Ok(c)
+        )
     }
 
     /// With thrusters: the controller's tau (c[0..5]) as their `tau_cmd`, then their outputs
     /// read into `thruster_out`.
-    fn command_thrusters(&mut self, c: &[f64; 20]) -> Result<(), (String, Status)> {
+    fn command_thrusters(&mut self) -> Result<(), (String, Status)> {
         if let Some(thr) = self.thrusters.as_mut() {
             let t = self.t_state;
             check(
-                thr.set_reals(&THRUSTERS_TAU_CMD, &c[..5]),
+                thr.set_reals(&THRUSTERS_TAU_CMD, &self.c[..5]),
                 "thrusters fmi2SetReal(tau_cmd)",
                 t,
             )?;
@@ -410,7 +418,8 @@ impl<P: CsSlave, C: CsSlave, T: CsSlave> ClosedLoop<P, C, T> {
         Ok(())
     }
 
-    fn record(&self, p: &[f64; 25], c: &[f64; 20]) -> Sample {
+    fn record(&self) -> Sample {
+        let (p, c) = (&self.p, &self.c);
         Sample {
             t: self.t_state,
             plant: PlantOutputs {
@@ -437,11 +446,11 @@ impl<P: CsSlave, C: CsSlave, T: CsSlave> ClosedLoop<P, C, T> {
         let sample = match self.coupling {
             Coupling::Jacobi if self.k > 0 => {
                 // The controller's outputs before its inputs move to t_k: those of t_(k-1).
-                let p = self.plant_outputs()?;
-                let c = self.controller_outputs()?;
-                self.set_controller_inputs(&p)?;
-                self.command_thrusters(&c)?;
-                self.record(&p, &c)
+                self.plant_outputs()?;
+                self.controller_outputs()?;
+                self.set_controller_inputs()?;
+                self.command_thrusters()?;
+                self.record()
             }
             _ => self.sample()?,
         };
