@@ -31,7 +31,7 @@ use fmu_host::fmi2::{Fmu, Instance};
 use fmu_host::{DISCARD, OK, Status, WARNING, status_name};
 use serde::{Deserialize, Serialize};
 use uuv::control::tracking_error;
-use uuv::sim::{Metrics, MetricsAccumulator, Sample};
+use uuv::sim::{Metrics, MetricsAccumulator};
 use uuv::thrusters::ThrusterOutputs;
 
 use crate::{ClosedLoop, Coupling, CsSlave};
@@ -365,11 +365,14 @@ fn fold<T: CsSlave>(lp: &mut ClosedLoop<Instance, Instance, T>, n: usize, t_end:
         .map(|_| ThrusterAccumulator::new(lp.h));
     let measured = lp.measured_outputs().is_some();
     for k in 0..=n {
-        let mut s: Sample = if k < n { lp.step()? } else { lp.sample()? };
+        let s = if k < n { lp.step()? } else { lp.sample()? };
         if measured {
+            let mut s = *s;
             s.control.e = tracking_error(&s.plant.eta, &s.control.eta_d);
+            acc.push(&s);
+        } else {
+            acc.push(s);
         }
-        acc.push(&s);
         if let (Some(a), Some(o)) = (thr.as_mut(), lp.thruster_outputs()) {
             a.push(&o, k < n);
         }

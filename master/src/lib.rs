@@ -223,6 +223,8 @@ pub struct ClosedLoop<P, C, T = NoThrusters> {
     /// [`CONTROLLER_OUTPUTS`]).
     p: [f64; 25],
     c: [f64; 20],
+    /// The last sample ([`ClosedLoop::sample`] and [`ClosedLoop::step`] lend it out).
+    last: Sample,
     /// Wire the thrusters' `tau_alloc` to the controller's `tau_applied` at every sample
     /// ([`ClosedLoop::with_tau_applied`]).
     tau_applied: bool,
@@ -245,6 +247,11 @@ impl<P: CsSlave, C: CsSlave> ClosedLoop<P, C> {
             tau_applied: false,
             p: [0.0; 25],
             c: [0.0; 20],
+            last: Sample {
+                t: 0.0,
+                plant: PlantOutputs::default(),
+                control: ControlOutput::default(),
+            },
         }
     }
 
@@ -267,6 +274,7 @@ impl<P: CsSlave, C: CsSlave> ClosedLoop<P, C> {
             tau_applied: self.tau_applied,
             p: self.p,
             c: self.c,
+            last: self.last,
         }
     }
 }
@@ -322,12 +330,13 @@ impl<P: CsSlave, C: CsSlave, T: CsSlave> ClosedLoop<P, C, T> {
     /// Protocol steps 1-2 at t_k: read the plant outputs, set the controller's inputs, read
     /// the controller's outputs (and, with thrusters, set their command and read their
     /// outputs). Err: which call failed and its status.
-    pub fn sample(&mut self) -> Result<Sample, (String, Status)> {
+    pub fn sample(&mut self) -> Result<&Sample, (String, Status)> {
         self.plant_outputs()?;
         self.set_controller_inputs()?;
         self.controller_outputs()?;
         self.command_thrusters()?;
-        Ok(self.record())
+        self.record();
+        Ok(&self.last)
     }
 
     /// The plant's outputs into `p` (read in place: returned by value, the 200-byte array
@@ -418,9 +427,11 @@ impl<P: CsSlave, C: CsSlave, T: CsSlave> ClosedLoop<P, C, T> {
         Ok(())
     }
 
-    fn record(&self) -> Sample {
+    /// The sample of `p` and `c` into `last` (written in place and lent out: a 368-byte
+    /// Sample returned by value was copied at every step).
+    fn record(&mut self) {
         let (p, c) = (&self.p, &self.c);
-        Sample {
+        self.last = Sample {
             t: self.t_state,
             plant: PlantOutputs {
                 eta: v5(&p[0..]),
@@ -435,29 +446,31 @@ impl<P: CsSlave, C: CsSlave, T: CsSlave> ClosedLoop<P, C, T> {
                 s: v5(&c[10..]),
                 eta_d: v5(&c[15..]),
             },
-        }
+        };
     }
 
     /// One communication step (protocol steps 1-4); returns the sample of t_k: the plant's
     /// outputs at t_k and the controller's outputs whose tau the plant steps with (with
     /// thrusters: whose tau the thrusters were commanded; [`ClosedLoop::thruster_outputs`]
     /// has what the plant got).
-    pub fn step(&mut self) -> Result<Sample, (String, Status)> {
-        let sample = match self.coupling {
+    pub fn step(&mut self) -> Result<&Sample, (String, Status)> {
+        match self.coupling {
             Coupling::Jacobi if self.k > 0 => {
                 // The controller's outputs before its inputs move to t_k: those of t_(k-1).
                 self.plant_outputs()?;
                 self.controller_outputs()?;
                 self.set_controller_inputs()?;
                 self.command_thrusters()?;
-                self.record()
+                self.record();
             }
-            _ => self.sample()?,
-        };
+            _ => {
+                self.sample()?;
+            }
+        }
         let t = self.time();
         let tau: [f64; 5] = match self.thrusters {
             Some(_) => std::array::from_fn(|i| self.thruster_out[i]),
-            None => sample.control.tau.into(),
+            None => std::array::from_fn(|i| self.c[i]),
         };
         check(
             self.plant.set_reals(&PLANT_TAU, &tau),
@@ -471,16 +484,16 @@ impl<P: CsSlave, C: CsSlave, T: CsSlave> ClosedLoop<P, C, T> {
         }
         self.k += 1;
         self.t_state = t + self.h;
-        Ok(sample)
+        Ok(&self.last)
     }
 
     /// `n` steps then a last sample: t_0 .. t_n, like `uuv::sim::simulate`.
     pub fn run(&mut self, n: usize) -> Result<Vec<Sample>, (String, Status)> {
         let mut out = Vec::with_capacity(n + 1);
         for _ in 0..n {
-            out.push(self.step()?);
+            out.push(*self.step()?);
         }
-        out.push(self.sample()?);
+        out.push(*self.sample()?);
         Ok(out)
     }
 
@@ -493,8 +506,11 @@ impl<P: CsSlave, C: CsSlave, T: CsSlave> ClosedLoop<P, C, T> {
             thrusters: Vec::with_capacity(if with { n + 1 } else { 0 }),
         };
         for k in 0..=n {
-            out.samples
-                .push(if k < n { self.step()? } else { self.sample()? });
+            out.samples.push(if k < n {
+                *self.step()?
+            } else {
+                *self.sample()?
+            });
             if let Some(o) = self.thruster_outputs() {
                 out.thrusters.push(o);
             }

@@ -83,11 +83,11 @@ fn two_instances_of_each_fmu_in_one_process_are_independent() {
     let mut b = ClosedLoop::new(pb, cb, 1e-3);
     let (mut ra, mut rb): (Vec<Sample>, Vec<Sample>) = (Vec::new(), Vec::new());
     for _ in 0..STEPS {
-        ra.push(a.step().unwrap());
-        rb.push(b.step().unwrap());
+        ra.push(*a.step().unwrap());
+        rb.push(*b.step().unwrap());
     }
-    ra.push(a.sample().unwrap());
-    rb.push(b.sample().unwrap());
+    ra.push(*a.sample().unwrap());
+    rb.push(*b.sample().unwrap());
 
     let da = diff_runs(&ra, &a_alone);
     let db = diff_runs(&rb, &b_alone);

@@ -164,7 +164,7 @@ fn check_moving_between_threads<S: Slave>(
             for mut job in rx {
                 job.threads.push(thread::current().id());
                 match job.lp.step() {
-                    Ok(s) => job.samples.push(s),
+                    Ok(s) => job.samples.push(*s),
                     Err((what, _)) => fail(&job.lp, &what),
                 }
                 if done.send(job).is_err() {
@@ -223,7 +223,11 @@ fn check_moving_between_threads<S: Slave>(
             ..
         } = job;
         // The last sample (t_N) is read on the main thread: one more move.
-        samples.push(lp.sample().unwrap_or_else(|(what, _)| fail(&lp, &what)));
+        let last = match lp.sample() {
+            Ok(s) => *s,
+            Err((what, _)) => fail(&lp, &what),
+        };
+        samples.push(last);
         let distinct: HashSet<ThreadId> = threads.iter().copied().collect();
         let moves = threads.windows(2).filter(|w| w[0] != w[1]).count();
         assert!(

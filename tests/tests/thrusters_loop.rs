@@ -87,7 +87,7 @@ fn drive<P: CsSlave, C: CsSlave, T: CsSlave>(mut lp: ClosedLoop<P, C, T>, case: 
         let s = if k < n { lp.step() } else { lp.sample() };
         match s {
             Ok(s) => {
-                r.samples.push(s);
+                r.samples.push(*s);
                 r.thrusters.push(lp.thruster_outputs().expect("thrusters"));
             }
             Err((_, status)) => {
@@ -478,7 +478,7 @@ fn noisy_run(
     let mut samples = Vec::with_capacity(n);
     let mut meas = Vec::with_capacity(n);
     for _ in 0..n {
-        samples.push(lp.step().unwrap());
+        samples.push(*lp.step().unwrap());
         meas.push(*lp.measured_outputs().unwrap());
     }
     (samples, meas)
@@ -545,9 +545,9 @@ fn no_step_of_the_master_allocates() {
     let before = allocations();
     for _ in 0..2000 {
         std::hint::black_box(two.step().unwrap());
-        let s = three.step().unwrap();
+        let s = *three.step().unwrap();
         std::hint::black_box((s, three.thruster_outputs(), three.measured_outputs()));
     }
-    std::hint::black_box((two.sample().unwrap(), three.sample().unwrap()));
+    std::hint::black_box((*two.sample().unwrap(), *three.sample().unwrap()));
     assert_eq!(allocations() - before, 0, "allocations in 2 x 2000 steps");
 }

@@ -66,12 +66,12 @@ fn fingerprint<P: CsSlave, C: CsSlave>(mut lp: ClosedLoop<P, C>, n: usize) -> Re
     let failed = |(what, _): (String, Status)| what;
     let mut hash = TrajectoryHash::default();
     for k in 1..=n {
-        hash.push(&lp.step().map_err(failed)?);
+        hash.push(lp.step().map_err(failed)?);
         if k % BLOCK == 0 {
             println!("block {k} {:016x}", hash.value());
         }
     }
-    hash.push(&lp.sample().map_err(failed)?);
+    hash.push(lp.sample().map_err(failed)?);
     println!("run {} {:016x}", n + 1, hash.value());
     Ok(())
 }
