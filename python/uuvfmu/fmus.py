@@ -226,8 +226,12 @@ def check_runs_here(program: PathArg, source: str) -> None:
     Raises
     ------
     NotFoundError
-        When its header names another platform (or none this package knows), naming both.
+        When its header names another platform (or none this package knows), naming both. A
+        script (a file starting with "#!") runs wherever its interpreter does: accepted.
     """
+    with open(program, "rb") as f:
+        if f.read(2) == b"#!":
+            return
     built, here = program_platform(program), host_platform()
     if built != here:
         raise NotFoundError(

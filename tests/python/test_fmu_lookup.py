@@ -182,10 +182,15 @@ def test_a_worker_for_another_platform_is_refused_by_name(clean_env, tmp_path):
         worker_program()
     msg = str(e.value)
     assert f"a program for linux-{other_arch}" in msg and f"this machine is {fmus.host_platform()}" in msg
-    (tmp_path / "text").write_text("#!/bin/sh\n")
-    clean_env.setenv(fmus.WORKER_ENV, str(tmp_path / "text"))
+    (tmp_path / "data").write_bytes(bytes(range(256)))
+    clean_env.setenv(fmus.WORKER_ENV, str(tmp_path / "data"))
     with pytest.raises(fmus.NotFoundError, match="a program for an unknown platform"):
         worker_program()
+    # a script runs wherever its interpreter does (the campaign tests wrap the worker in one)
+    script = tmp_path / "wrapper"
+    script.write_text("#!/bin/sh\nexec true\n")
+    clean_env.setenv(fmus.WORKER_ENV, str(script))
+    assert worker_program() == script
 
 
 def _bundle(folder: Path) -> Path:
